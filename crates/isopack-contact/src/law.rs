@@ -1,0 +1,225 @@
+use glam::DVec3;
+use isopack_core::{Friction, Material};
+use serde::{Deserialize, Serialize};
+
+/// Hertz–Mindlin law with Coulomb friction, Walton rescaling and normal
+/// viscous damping, for equal beads (a = 1, m = 1). See the crate docs for the
+/// order in which the slots are evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzMindlin {
+    /// Ẽ√a in units of P a² (a = 1): Ẽ = κ^{3/2}.
+    e_tilde: f64,
+    /// K_T / K_N = (2 − 2ν)/(2 − ν).
+    tangential_ratio: f64,
+    friction: Friction,
+    zeta: f64,
+}
+
+/// What the caller measures of one contact over one step.
+///
+/// Convention: `normal` points from the centre of bead i to the centre of
+/// bead j; the contact force returned is the force exerted by i on j.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactKinematics {
+    /// Unit normal at the end of the step, from i to j.
+    pub normal: DVec3,
+    /// Normal deflection h = a − |r_ij| at the end of the step (> 0 in
+    /// contact).
+    pub overlap: f64,
+    /// Rate of deflection ḣ (> 0 when approaching).
+    pub overlap_rate: f64,
+    /// Displacement of i's material contact point relative to j's over the
+    /// step (its normal part is ignored). Friction drags j along with it.
+    pub slip: DVec3,
+    /// Rotation angle of the pair about the normal during the step,
+    /// `½(ω_i + ω_j)·n Δt` (eq. B5).
+    pub pivot_angle: f64,
+}
+
+/// State a contact carries from step to step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactHistory {
+    /// Elastic tangential force exerted by i on j.
+    pub tangential: DVec3,
+    /// Unit normal at the previous step.
+    pub normal: DVec3,
+    /// Deflection at the previous step (0 for a new contact).
+    pub overlap: f64,
+}
+
+impl ContactHistory {
+    /// History of a contact that has just formed with normal `normal`.
+    pub fn new(normal: DVec3) -> Self {
+        ContactHistory {
+            tangential: DVec3::ZERO,
+            normal,
+            overlap: 0.0,
+        }
+    }
+}
+
+/// Forces of one contact, exerted by i on j: `normal·n + tangential`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForce {
+    /// Total normal force, elastic plus viscous, clamped at ≥ 0.
+    pub normal: f64,
+    /// Elastic (Hertz) normal force N.
+    pub elastic_normal: f64,
+    /// Tangential force T (elastic; no tangential viscosity).
+    pub tangential: DVec3,
+    /// True when the Coulomb limit was reached this step.
+    pub sliding: bool,
+}
+
+impl HertzMindlin {
+    /// The law for a material given in reduced units.
+    pub fn new(material: &Material) -> Self {
+        let nu = material.poisson();
+        HertzMindlin {
+            e_tilde: material.e_tilde(),
+            tangential_ratio: (2.0 - 2.0 * nu) / (2.0 - nu),
+            friction: material.friction(),
+            zeta: material.zeta(),
+        }
+    }
+
+    /// Friction slot of this law.
+    pub fn friction(&self) -> Friction {
+        self.friction
+    }
+
+    /// Hertz normal force N(h) = (Ẽ√a/3) h^{3/2} (eq. 1); 0 for h ≤ 0.
+    pub fn normal_force(&self, h: f64) -> f64 {
+        if h <= 0.0 {
+            return 0.0;
+        }
+        self.e_tilde / 3.0 * h * h.sqrt()
+    }
+
+    /// Normal stiffness K_N(h) = dN/dh = (Ẽ√a/2) h^{1/2} (eq. 2).
+    pub fn normal_stiffness(&self, h: f64) -> f64 {
+        self.e_tilde / 2.0 * h.max(0.0).sqrt()
+    }
+
+    /// Tangential stiffness K_T(h) = (2 − 2ν)/(2 − ν) K_N(h) (eq. 3).
+    pub fn tangential_stiffness(&self, h: f64) -> f64 {
+        self.tangential_ratio * self.normal_stiffness(h)
+    }
+
+    /// Deflection at which the Hertz force equals `n`: h = (3N/Ẽ)^{2/3}.
+    pub fn overlap_for_force(&self, n: f64) -> f64 {
+        (3.0 * n.max(0.0) / self.e_tilde).powf(2.0 / 3.0)
+    }
+
+    /// Viscous coefficient α(h) = ζ √(2 m K_N(h)) (eq. 5), m = 1.
+    pub fn damping_coefficient(&self, h: f64) -> f64 {
+        self.zeta * (2.0 * self.normal_stiffness(h)).sqrt()
+    }
+
+    /// Recoverable elastic energy w = (2/15)Ẽ√a h^{5/2} + T²/(2K_T) (A1).
+    pub fn elastic_energy(&self, h: f64, tangential: DVec3) -> f64 {
+        if h <= 0.0 {
+            return 0.0;
+        }
+        let normal = 2.0 / 15.0 * self.e_tilde * h * h * h.sqrt();
+        let t2 = tangential.length_squared();
+        if t2 == 0.0 {
+            normal
+        } else {
+            normal + t2 / (2.0 * self.tangential_stiffness(h))
+        }
+    }
+
+    /// Advances one contact by one step: returns its forces and updates
+    /// `history` (see the crate docs for the order of the slots).
+    ///
+    /// A contact with `overlap ≤ 0` carries no force and its tangential
+    /// history is cleared.
+    pub fn update(&self, k: &ContactKinematics, history: &mut ContactHistory) -> ContactForce {
+        let h = k.overlap;
+        if h <= 0.0 {
+            *history = ContactHistory::new(k.normal);
+            return ContactForce {
+                normal: 0.0,
+                elastic_normal: 0.0,
+                tangential: DVec3::ZERO,
+                sliding: false,
+            };
+        }
+        let elastic_normal = self.normal_force(h);
+        let (tangential, sliding) = self.tangential_force(k, history, elastic_normal);
+        *history = ContactHistory {
+            tangential,
+            normal: k.normal,
+            overlap: h,
+        };
+        let viscous = self.damping_coefficient(h) * k.overlap_rate;
+        ContactForce {
+            normal: (elastic_normal + viscous).max(0.0),
+            elastic_normal,
+            tangential,
+            sliding,
+        }
+    }
+
+    /// Slots 2–5: transport, Walton rescaling, increment, Coulomb.
+    fn tangential_force(
+        &self,
+        k: &ContactKinematics,
+        history: &ContactHistory,
+        elastic_normal: f64,
+    ) -> (DVec3, bool) {
+        if !self.friction.is_frictional() {
+            return (DVec3::ZERO, false);
+        }
+        let mut t = transport(history.tangential, history.normal, k.normal, k.pivot_angle);
+        if k.overlap < history.overlap {
+            // K_T ∝ h^{1/2}: K_T(N − ΔN)/K_T(N) = (h_new/h_old)^{1/2} < 1.
+            t *= (k.overlap / history.overlap).sqrt();
+        }
+        let slip_t = k.slip - k.slip.dot(k.normal) * k.normal;
+        t += self.tangential_stiffness(k.overlap) * slip_t;
+        match self.friction {
+            Friction::Coulomb(mu) => {
+                let limit = mu * elastic_normal;
+                let mag = t.length();
+                if mag > limit {
+                    (t * (limit / mag), true)
+                } else {
+                    (t, false)
+                }
+            }
+            _ => (t, false),
+        }
+    }
+}
+
+/// Carries a tangential vector `t` (orthogonal to `n_old`) along with the
+/// contact: the minimal rotation taking `n_old` to `n_new` (rolling, B4),
+/// then a rotation by `pivot` about `n_new` (pivoting, B5). Rotations keep
+/// ‖t‖; the round-off normal component is removed and the magnitude restored.
+fn transport(t: DVec3, n_old: DVec3, n_new: DVec3, pivot: f64) -> DVec3 {
+    let mag = t.length();
+    if mag == 0.0 {
+        return t;
+    }
+    let axis = n_old.cross(n_new);
+    let c = n_old.dot(n_new);
+    // Rodrigues for the rotation mapping n_old onto n_new; at c → −1 the
+    // normal flipped, which no physical step does: keep t as it is.
+    let rolled = if c > -1.0 + 1e-12 {
+        t * c + axis.cross(t) + axis * (axis.dot(t) / (1.0 + c))
+    } else {
+        t
+    };
+    let (sin, cos) = pivot.sin_cos();
+    let pivoted =
+        rolled * cos + n_new.cross(rolled) * sin + n_new * (n_new.dot(rolled) * (1.0 - cos));
+    let tangent = pivoted - pivoted.dot(n_new) * n_new;
+    let len = tangent.length();
+    if len == 0.0 {
+        DVec3::ZERO
+    } else {
+        tangent * (mag / len)
+    }
+}

@@ -1,0 +1,31 @@
+//! The Hertz–Mindlin contact law of Agnolin & Roux (2007), Sec. II A and
+//! Appendices A–B, for equal beads of diameter a = 1 and mass m = 1, in
+//! reduced units (forces in a²P, stiffnesses in aP, energies in a³P).
+//!
+//! What it does: given one contact's kinematics over a time step and its
+//! stored history, [`HertzMindlin::update`] returns the new forces and
+//! updates the history. Slots are evaluated in a fixed order:
+//!
+//! 1. normal elasticity, Hertz (eqs. 1–2): `N = (Ẽ√a/3) h^{3/2}`,
+//!    `K_N = (Ẽ√a/2) h^{1/2}`;
+//! 2. transport of the stored tangential force with the contact (App. B,
+//!    eqs. B3–B5): rolling with the normal, pivoting with the mean spin;
+//! 3. Walton rescaling (App. A): if the normal force decreased, `T` is scaled
+//!    by `K_T(N − ΔN)/K_T(N)` — never up;
+//! 4. tangential elasticity (eq. 3): `dT = K_T du_T`,
+//!    `K_T = (2 − 2ν)/(2 − ν) K_N`;
+//! 5. Coulomb limit `‖T‖ ≤ µN` with the *elastic* N only;
+//! 6. viscous normal force (eqs. 4–5): `N_v = α ḣ`, `α = ζ √(2 m K_N(h))`.
+//!    The total normal force `N + N_v` is clamped at zero: contacts never
+//!    attract. The clamp only removes part of a dissipative force, so it never
+//!    creates energy.
+//!
+//! The elastic energy of a contact (eq. A1, with the prefactor that makes it
+//! the integral of eq. 1) is `w = (2/15) Ẽ√a h^{5/2} + T²/(2 K_T)`.
+//!
+//! What it does not: it knows nothing of bead storage, neighbour lists or
+//! time integration; the caller computes the kinematics.
+
+mod law;
+
+pub use law::{ContactForce, ContactHistory, ContactKinematics, HertzMindlin};
