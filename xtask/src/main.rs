@@ -15,6 +15,11 @@ struct Cli {
 enum Task {
     /// Build the A, B, C, D states of Agnolin & Roux (2007) and print Table IV.
     ReproduceTableIv,
+    /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity).
+    Bench {
+        /// Which benchmark to run.
+        target: String,
+    },
 }
 
 fn main() -> anyhow::Result<()> {
@@ -22,5 +27,9 @@ fn main() -> anyhow::Result<()> {
         Task::ReproduceTableIv => {
             anyhow::bail!("reproduce-table-iv is not built yet (issue 5): no table is printed")
         }
+        Task::Bench { target } => match target.as_str() {
+            // One arm per benchmark module: `"md" => bench_md::run(),`
+            other => anyhow::bail!("unknown benchmark `{other}`"),
+        },
     }
 }
