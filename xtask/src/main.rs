@@ -2,6 +2,12 @@
 //!
 //! `main` only dispatches; each task lives in its own module.
 
+mod bench_ed;
+mod bench_md;
+mod bench_neighbors;
+mod bench_rigidity;
+mod reproduce;
+
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
@@ -14,7 +20,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Task {
     /// Build the A, B, C, D states of Agnolin & Roux (2007) and print Table IV.
-    ReproduceTableIv,
+    ReproduceTableIv(reproduce::ReproduceArgs),
     /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity).
     Bench {
         /// Which benchmark to run.
@@ -24,11 +30,13 @@ enum Task {
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().task {
-        Task::ReproduceTableIv => {
-            anyhow::bail!("reproduce-table-iv is not built yet (issue 5): no table is printed")
-        }
+        Task::ReproduceTableIv(args) => reproduce::run(args),
         Task::Bench { target } => match target.as_str() {
             // One arm per benchmark module: `"md" => bench_md::run(),`
+            "ed" => bench_ed::run(),
+            "md" => bench_md::run(),
+            "neighbors" => bench_neighbors::run(),
+            "rigidity" => bench_rigidity::run(),
             other => anyhow::bail!("unknown benchmark `{other}`"),
         },
     }

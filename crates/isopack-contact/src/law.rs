@@ -32,7 +32,11 @@ pub struct ContactKinematics {
     /// step (its normal part is ignored). Friction drags j along with it.
     pub slip: DVec3,
     /// Rotation angle of the pair about the normal during the step,
-    /// `½(ω_i + ω_j)·n Δt` (eq. B5).
+    /// `½(ω_i + ω_j)·n Δt` (eq. B5), in radians.
+    ///
+    /// Rolling (n_old → n_new) then pivoting by this angle reproduces a
+    /// rigid rotation of the pair exactly when the angle is the twist of that
+    /// rotation about n; eq. B5 agrees with the twist to O(Δθ³) per step.
     pub pivot_angle: f64,
 }
 
@@ -97,8 +101,13 @@ impl HertzMindlin {
     }
 
     /// Normal stiffness K_N(h) = dN/dh = (Ẽ√a/2) h^{1/2} (eq. 2).
+    ///
+    /// 0 for h ≤ 0; a NaN deflection gives NaN (`f64::max` would hide it).
     pub fn normal_stiffness(&self, h: f64) -> f64 {
-        self.e_tilde / 2.0 * h.max(0.0).sqrt()
+        if h <= 0.0 {
+            return 0.0;
+        }
+        self.e_tilde / 2.0 * h.sqrt()
     }
 
     /// Tangential stiffness K_T(h) = (2 − 2ν)/(2 − ν) K_N(h) (eq. 3).
@@ -116,7 +125,12 @@ impl HertzMindlin {
         self.zeta * (2.0 * self.normal_stiffness(h)).sqrt()
     }
 
-    /// Recoverable elastic energy w = (2/15)Ẽ√a h^{5/2} + T²/(2K_T) (A1).
+    /// Recoverable elastic energy w = (2/15)Ẽ√a h^{5/2} + T²/(2K_T) (A1), in
+    /// a³P; 0 for h ≤ 0.
+    ///
+    /// The normal part is ∫₀ʰ N dh, so N = dw/dh = −dw/d|r_ij| (the paper
+    /// prints the prefactor as 2/5, inconsistent with its eq. 1); at fixed h
+    /// and T = K_T u_T the tangential part is K_T u_T²/2, so T = ∂w/∂u_T.
     pub fn elastic_energy(&self, h: f64, tangential: DVec3) -> f64 {
         if h <= 0.0 {
             return 0.0;
@@ -155,7 +169,7 @@ impl HertzMindlin {
         };
         let viscous = self.damping_coefficient(h) * k.overlap_rate;
         ContactForce {
-            normal: (elastic_normal + viscous).max(0.0),
+            normal: repulsive_part(elastic_normal + viscous),
             elastic_normal,
             tangential,
             sliding,
@@ -191,6 +205,17 @@ impl HertzMindlin {
             }
             _ => (t, false),
         }
+    }
+}
+
+/// Clamps a total normal force at zero (contacts never attract) but lets a
+/// NaN through, so the caller's finiteness check sees it; `f64::max(NaN, 0)`
+/// would return 0 and hide a NaN deflection rate.
+fn repulsive_part(total: f64) -> f64 {
+    if total < 0.0 {
+        0.0
+    } else {
+        total
     }
 }
 

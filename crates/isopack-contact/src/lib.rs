@@ -18,7 +18,8 @@
 //! 6. viscous normal force (eqs. 4–5): `N_v = α ḣ`, `α = ζ √(2 m K_N(h))`.
 //!    The total normal force `N + N_v` is clamped at zero: contacts never
 //!    attract. The clamp only removes part of a dissipative force, so it never
-//!    creates energy.
+//!    creates energy. A NaN input is not clamped away: it reaches the output
+//!    so the caller's finiteness check at the step boundary sees it.
 //!
 //! The elastic energy of a contact (eq. A1, with the prefactor that makes it
 //! the integral of eq. 1) is `w = (2/15) Ẽ√a h^{5/2} + T²/(2 K_T)`.

@@ -1,0 +1,67 @@
+//! The snapshot container: header + payload.
+
+use crate::SnapshotError;
+
+/// First 8 bytes of every snapshot file.
+pub const MAGIC: [u8; 8] = *b"ISOPACK\0";
+
+/// Snapshot format version written by this build (and the only one it
+/// reads). Bump it whenever the postcard layout of `Snapshot` changes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Header length in bytes: magic (8), version (u32), payload length (u64),
+/// CRC32 of the payload (u32), all little-endian.
+pub const HEADER_LEN: usize = 8 + 4 + 8 + 4;
+
+/// Prepends the header to `payload`.
+pub(crate) fn frame(payload: &[u8]) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
+    bytes.extend_from_slice(&MAGIC);
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    bytes.extend_from_slice(payload);
+    bytes
+}
+
+/// Checks the header of `bytes` and returns the payload it protects.
+///
+/// Checks run in the order magic, version, length, checksum, so a file of
+/// another kind or version is reported as such rather than as corrupted.
+pub(crate) fn unframe(bytes: &[u8]) -> Result<&[u8], SnapshotError> {
+    let (header, payload) =
+        bytes
+            .split_first_chunk::<HEADER_LEN>()
+            .ok_or(SnapshotError::TooShort {
+                len: bytes.len(),
+                header: HEADER_LEN,
+            })?;
+    let (magic, rest) = header.split_at(8);
+    let (version, rest) = rest.split_at(4);
+    let (length, crc) = rest.split_at(8);
+    if magic != MAGIC {
+        let mut found = [0; 8];
+        found.copy_from_slice(magic);
+        return Err(SnapshotError::BadMagic { found });
+    }
+    let version = u32::from_le_bytes(version.try_into().expect("4-byte slice"));
+    if version != FORMAT_VERSION {
+        return Err(SnapshotError::UnsupportedVersion {
+            found: version,
+            supported: FORMAT_VERSION,
+        });
+    }
+    let declared = u64::from_le_bytes(length.try_into().expect("8-byte slice"));
+    if declared != payload.len() as u64 {
+        return Err(SnapshotError::PayloadLength {
+            declared,
+            actual: payload.len() as u64,
+        });
+    }
+    let stored = u32::from_le_bytes(crc.try_into().expect("4-byte slice"));
+    let computed = crc32fast::hash(payload);
+    if stored != computed {
+        return Err(SnapshotError::Checksum { stored, computed });
+    }
+    Ok(payload)
+}

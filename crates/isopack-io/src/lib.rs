@@ -1,0 +1,60 @@
+//! Files of isopack: binary snapshots of packings and LAMMPS text dumps.
+//!
+//! What it does:
+//! - [`write_snapshot`] / [`read_snapshot`] store a [`Snapshot`] — the
+//!   [`Packing`](isopack_core::Packing) (cell, beads with velocities, spins and
+//!   forces, contacts with their elastic normal force and tangential force,
+//!   which is the tangential history the MD engine restores, the material)
+//!   plus the [`Provenance`] that says how it was made. The file is a 24-byte
+//!   header (magic `ISOPACK\0`, format version `u32`, payload length `u64`,
+//!   CRC32 of the payload `u32`, all little-endian) followed by the postcard
+//!   encoding of the snapshot. Writes are atomic (temporary file in the same
+//!   directory, fsync, rename). Reads check magic, version, length,
+//!   checksum, then the packing itself (finite numbers, consistent column
+//!   lengths, contact indices `i < j < n`, contacts sorted), and say which
+//!   check failed in a typed [`IoError`]; a damaged file never yields a
+//!   packing.
+//! - [`write_lammps_dump`] and [`write_lammps_contacts`] export the beads
+//!   (`ITEM: ATOMS id type x y z radius vx vy vz fx fy fz`) and the contacts
+//!   (`ITEM: ENTRIES id1 id2 nx ny nz N Tx Ty Tz`) as LAMMPS text dumps that
+//!   OVITO and freud read, in reduced units, with a JSON sidecar stating the
+//!   units and how to convert them.
+//! - [`write_text`] writes any text file (tables, JSON) atomically.
+//!
+//! ```
+//! use isopack_core::{fcc, Beads, Friction, Material, Packing};
+//! use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
+//!
+//! let (cell, s) = fcc(1, 1.0, 0.45).unwrap();
+//! let material = Material::from_kappa(39000.0, 0.3, Friction::None, 0.98).unwrap();
+//! let packing = Packing { cell, diameter: 1.0, beads: Beads::at_rest(s), contacts: vec![], material };
+//! let params = std::collections::BTreeMap::from([("phi", 0.45)]);
+//! let provenance = Provenance::new("gas", "lattice", 7, &params).unwrap();
+//! let path = std::env::temp_dir().join(format!("isopack-doc-{}.isnap", std::process::id()));
+//! write_snapshot(&path, &Snapshot { packing, provenance }).unwrap();
+//! let back = read_snapshot(&path).unwrap();
+//! assert_eq!(back.provenance.parameters, r#"{"phi":0.45}"#);
+//! # std::fs::remove_file(&path).unwrap();
+//! ```
+//!
+//! What it does not: no physics and no analysis; it never prints. It does not
+//! read LAMMPS files back (they are an export format, snapshots are the
+//! archive format).
+//!
+//! Paper: none of its equations; it stores the state of Sec. II B (cell
+//! lengths, `r = L·s`) and the contact forces of Sec. II A.
+
+mod atomic;
+mod error;
+mod format;
+mod lammps;
+mod snapshot;
+mod validate;
+
+pub use atomic::write_text;
+pub use error::{IoError, PackingError, SnapshotError};
+pub use format::{FORMAT_VERSION, HEADER_LEN, MAGIC};
+pub use lammps::{units_sidecar_path, write_lammps_contacts, write_lammps_dump};
+pub use snapshot::{decode_snapshot, encode_snapshot, read_snapshot, write_snapshot};
+pub use snapshot::{Provenance, Snapshot};
+pub use validate::validate_packing;

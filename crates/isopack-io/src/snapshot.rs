@@ -1,0 +1,149 @@
+//! The snapshot: a packing and how it was made.
+
+use std::fs;
+use std::path::Path;
+
+use isopack_core::Packing;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+use crate::atomic::write_atomic;
+use crate::format::{frame, unframe};
+use crate::{validate_packing, IoError, SnapshotError};
+
+/// Everything needed to resume from, or to analyse, a packing: the state and
+/// its provenance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// The packing (cell, beads, contacts with forces, material).
+    pub packing: Packing,
+    /// How it was made.
+    pub provenance: Provenance,
+}
+
+/// How a packing was made, so that a result can be traced and redone.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// Preparation procedure (`"A"`, `"D"`, `"gas"`, ...).
+    pub procedure: String,
+    /// Step of the procedure that produced this state (`"melt"`,
+    /// `"compress"`, ...).
+    pub step: String,
+    /// Seed of the random generator of the whole procedure.
+    pub seed: u64,
+    /// Parameters of the procedure as a JSON object with keys sorted at
+    /// every level (see [`Provenance::new`]), so equal parameters give equal
+    /// bytes.
+    pub parameters: String,
+    /// Version of isopack that wrote the snapshot.
+    pub isopack_version: String,
+    /// Git revision of the source tree, with `-dirty` if it had changes,
+    /// when the caller knows it.
+    pub git_revision: Option<String>,
+    /// What this state was derived from (e.g. the parent snapshot's file
+    /// name and checksum), when it was derived from another.
+    pub parent: Option<String>,
+    /// Wall-clock time of creation, seconds since the Unix epoch. `None`
+    /// keeps files bit-identical between identical runs.
+    pub created_unix_s: Option<u64>,
+}
+
+impl Provenance {
+    /// Provenance of step `step` of procedure `procedure` run with `seed`
+    /// and `parameters` (any serde-serialisable value, stored as canonical
+    /// JSON with sorted keys). `isopack_version` is this crate's version;
+    /// the optional fields are `None`.
+    pub fn new(
+        procedure: &str,
+        step: &str,
+        seed: u64,
+        parameters: &impl Serialize,
+    ) -> Result<Self, SnapshotError> {
+        let value = canonical(serde_json::to_value(parameters)?);
+        Ok(Provenance {
+            procedure: procedure.to_owned(),
+            step: step.to_owned(),
+            seed,
+            parameters: serde_json::to_string(&value)?,
+            isopack_version: env!("CARGO_PKG_VERSION").to_owned(),
+            git_revision: None,
+            parent: None,
+            created_unix_s: None,
+        })
+    }
+
+    /// The parameters parsed back as JSON.
+    pub fn parameters_json(&self) -> Result<Value, SnapshotError> {
+        Ok(serde_json::from_str(&self.parameters)?)
+    }
+}
+
+/// Sorts object keys at every level, whatever map type serde_json was built
+/// with (its `preserve_order` feature keeps insertion order).
+fn canonical(value: Value) -> Value {
+    match value {
+        Value::Object(map) => {
+            let mut entries: Vec<(String, Value)> = map.into_iter().collect();
+            entries.sort_by(|a, b| a.0.cmp(&b.0));
+            let sorted: Map<String, Value> = entries
+                .into_iter()
+                .map(|(k, v)| (k, canonical(v)))
+                .collect();
+            Value::Object(sorted)
+        }
+        Value::Array(items) => Value::Array(items.into_iter().map(canonical).collect()),
+        other => other,
+    }
+}
+
+/// Encodes a snapshot as the bytes of a snapshot file (header + postcard
+/// payload), after checking the packing and the parameters JSON.
+pub fn encode_snapshot(snapshot: &Snapshot) -> Result<Vec<u8>, SnapshotError> {
+    check(snapshot)?;
+    let payload = postcard::to_stdvec(snapshot).map_err(SnapshotError::Encode)?;
+    Ok(frame(&payload))
+}
+
+/// Decodes the bytes of a snapshot file, checking header, checksum, the
+/// packing and the parameters JSON.
+pub fn decode_snapshot(bytes: &[u8]) -> Result<Snapshot, SnapshotError> {
+    let payload = unframe(bytes)?;
+    let (snapshot, rest): (Snapshot, &[u8]) =
+        postcard::take_from_bytes(payload).map_err(SnapshotError::Decode)?;
+    if !rest.is_empty() {
+        return Err(SnapshotError::TrailingPayload { extra: rest.len() });
+    }
+    check(&snapshot)?;
+    Ok(snapshot)
+}
+
+fn check(snapshot: &Snapshot) -> Result<(), SnapshotError> {
+    validate_packing(&snapshot.packing)?;
+    snapshot.provenance.parameters_json()?;
+    Ok(())
+}
+
+/// Writes `snapshot` to `path` atomically (temporary file in the same
+/// directory, fsync, rename): readers see the old file or the new one.
+pub fn write_snapshot(path: impl AsRef<Path>, snapshot: &Snapshot) -> Result<(), IoError> {
+    let path = path.as_ref();
+    let bytes = encode_snapshot(snapshot).map_err(|source| IoError::Snapshot {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_atomic(path, &bytes)
+}
+
+/// Reads and checks the snapshot at `path`.
+pub fn read_snapshot(path: impl AsRef<Path>) -> Result<Snapshot, IoError> {
+    let path = path.as_ref();
+    let bytes = fs::read(path).map_err(|source| IoError::File {
+        op: "read",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    decode_snapshot(&bytes).map_err(|source| IoError::Snapshot {
+        path: path.to_path_buf(),
+        source,
+    })
+}

@@ -1,0 +1,118 @@
+//! Shared fixtures: a small snapshot with every field populated, an
+//! independent implementation of the documented header, scratch folders.
+
+use std::path::PathBuf;
+
+use isopack_core::{Beads, Cell, ContactRecord, DVec3, Friction, Material, Packing};
+use isopack_io::{Provenance, Snapshot};
+use serde::Serialize;
+
+/// Seven beads in a non-cubic cell, every column non-trivial, contacts with
+/// tangential forces, values spanning many magnitudes (including -0.0 and a
+/// subnormal, which must survive bit for bit).
+pub fn sample_snapshot() -> Snapshot {
+    let cell = Cell::new(DVec3::new(3.0, 3.5, 4.25)).expect("valid cell");
+    let n = 7;
+    let s = (0..n)
+        .map(|b| {
+            let x = b as f64;
+            DVec3::new(
+                0.1 + 0.12 * x,
+                (0.37 * x).fract(),
+                0.999_999_999_999 - 0.1 * x,
+            )
+        })
+        .collect();
+    let mut beads = Beads::at_rest(s);
+    for b in 0..n {
+        let x = b as f64 + 1.0;
+        beads.vel[b] = DVec3::new(1e-7 * x, -0.0, 3.5 / x);
+        beads.omega[b] = DVec3::new(-2.0 * x, 1e-300, 0.25);
+        beads.force[b] = DVec3::new(x.sin(), x.cos(), 5e-324);
+        beads.torque[b] = DVec3::new(1e6 * x, -1e-12, x.sqrt());
+    }
+    let pairs = [(0u32, 1u32), (0, 4), (1, 2), (2, 6), (3, 5), (5, 6)];
+    let contacts = pairs
+        .iter()
+        .enumerate()
+        .map(|(k, &(i, j))| {
+            let t = k as f64;
+            ContactRecord {
+                i,
+                j,
+                branch: DVec3::new(0.999 - 1e-5 * t, 0.01 * t, -0.02),
+                normal_force: 0.8 + 0.1 * t,
+                tangential: DVec3::new(0.0, 0.03 * t, -0.01),
+            }
+        })
+        .collect();
+    let material =
+        Material::from_kappa(39000.0, 0.3, Friction::Coulomb(0.3), 0.98).expect("valid material");
+    let packing = Packing {
+        cell,
+        diameter: 1.0,
+        beads,
+        contacts,
+        material,
+    };
+    #[derive(Serialize)]
+    struct Params {
+        pressure_kpa: f64,
+        kappa: f64,
+        i_max: f64,
+    }
+    let params = Params {
+        pressure_kpa: 1.0,
+        kappa: 181000.0,
+        i_max: 1e-3,
+    };
+    let mut provenance = Provenance::new("D", "compress", 42, &params).expect("serialisable");
+    // Fixed, so the golden file does not change with the crate version.
+    provenance.isopack_version = "0.1.0".into();
+    provenance.git_revision = Some("0123abc-dirty".into());
+    provenance.parent = Some("gas.isnap crc 0xdeadbeef".into());
+    Snapshot {
+        packing,
+        provenance,
+    }
+}
+
+/// The documented header (magic, version u32, length u64, CRC32 u32, all
+/// little-endian) written independently of the crate, so tests check the
+/// specification rather than the implementation.
+pub fn frame(version: u32, payload: &[u8]) -> Vec<u8> {
+    let mut bytes = b"ISOPACK\0".to_vec();
+    bytes.extend_from_slice(&version.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    bytes.extend_from_slice(payload);
+    bytes
+}
+
+/// A snapshot file of `snapshot` framed by the test, bypassing the crate's
+/// validation (for invalid packings).
+pub fn raw_file(snapshot: &Snapshot) -> Vec<u8> {
+    frame(1, &postcard::to_stdvec(snapshot).expect("encodable"))
+}
+
+/// A fresh empty folder under the target's scratch directory.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("isopack-io")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    dir
+}
+
+/// Path of a folder of the crate's `tests/`.
+pub fn tests_dir(folder: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join(folder)
+}
+
+/// True when fixtures should be rewritten (`ISOPACK_BLESS=1`).
+pub fn bless() -> bool {
+    std::env::var_os("ISOPACK_BLESS").is_some_and(|v| v == "1")
+}

@@ -1,0 +1,9 @@
+//! Integration tests of isopack-io: round trips, damaged files, LAMMPS
+//! exports, atomic writes.
+
+mod atomic;
+mod bad_files;
+mod common;
+mod lammps;
+mod properties;
+mod roundtrip;

@@ -1,0 +1,658 @@
+//! The MD engine: state, the velocity-Verlet step and the run loop.
+
+use std::sync::Arc;
+
+use glam::{DMat3, DVec3};
+use isopack_contact::HertzMindlin;
+use isopack_core::{Beads, Cell, ContactRecord, Material, Packing};
+use rayon::{ThreadPool, ThreadPoolBuilder};
+
+use crate::contacts::ContactStore;
+use crate::equilibrium::{Equilibrium, EquilibriumState, Observation, RunOutcome, RunReport};
+use crate::forces::{evaluate_contacts, Accumulator, BeadView};
+use isopack_neighbors::VerletList;
+use crate::params::{CellControl, ExternalForce, MdParams};
+use crate::stress::{contact_virial, kinetic_tensor, touching, CellDynamics};
+use crate::MdError;
+
+/// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
+/// (2/5) m (a/2)² = m a²/10.
+const MOMENT_OF_INERTIA: f64 = 0.1;
+
+/// Stress-controlled molecular dynamics of Hertz–Mindlin beads (see the
+/// crate docs for the equations and the integrator).
+#[derive(Debug, Clone)]
+pub struct Md {
+    params: MdParams,
+    law: HertzMindlin,
+    dt: f64,
+    cell: Cell,
+    /// L̇, in a/τ.
+    cell_rate: DVec3,
+    /// L̈ at the current time, in a/τ².
+    cell_accel: DVec3,
+    dynamics: Option<CellDynamics>,
+    /// Fractional positions, wrapped only at list rebuilds.
+    s: Vec<DVec3>,
+    /// Fractional velocities ṡ, in 1/τ.
+    sdot: Vec<DVec3>,
+    omega: Vec<DVec3>,
+    /// 0 for frozen beads, 1 for mobile ones (multiplies every kick).
+    mobility: Vec<f64>,
+    neighbors: VerletList,
+    store: ContactStore,
+    /// One accumulator per chunk; after each evaluation `acc[0]` holds the
+    /// total force (contacts + external) and torque on each bead.
+    acc: Vec<Accumulator>,
+    /// Diagonal of Σ F_ij ⊗ r_ij of the last evaluation (total forces).
+    virial: DVec3,
+    step: u64,
+    time: f64,
+    /// Pool of the contact loop, when it runs on more than one thread.
+    pool: Option<Arc<ThreadPool>>,
+    /// Diagnostics scratch: elastic net force and moment per bead.
+    scratch_force: Vec<DVec3>,
+    scratch_torque: Vec<DVec3>,
+}
+
+impl Md {
+    /// Builds the engine from a packing (diameter 1). Contact histories are
+    /// restored from `packing.contacts` (their tangential forces and
+    /// deflections), so a run can resume exactly where another stopped.
+    /// Forces are evaluated at once, without advancing time.
+    pub fn new(packing: Packing, params: MdParams) -> Result<Md, MdError> {
+        params.validate()?;
+        let n = check_packing(&packing)?;
+        let mobility = mobility(&params, n)?;
+        for f in &params.external_forces {
+            if f.bead as usize >= n {
+                return Err(bead_index("external_forces", f.bead, n));
+            }
+            if !f.force.is_finite() {
+                return Err(MdError::Packing(format!(
+                    "external force on bead {} is not finite",
+                    f.bead
+                )));
+            }
+        }
+        let dt = params
+            .time_step
+            .resolve(&params.material, params.cell.reference_pressure())?;
+        let dynamics = match &params.cell {
+            CellControl::Fixed => None,
+            CellControl::Stress(control) => Some(CellDynamics::new(control, n)),
+        };
+        let Packing {
+            cell,
+            beads,
+            contacts,
+            ..
+        } = packing;
+        let lengths = cell.lengths();
+        let sdot = (beads.vel.iter().zip(&mobility))
+            .map(|(v, m)| *v / lengths * *m)
+            .collect();
+        let omega = (beads.omega.iter().zip(&mobility))
+            .map(|(w, m)| *w * *m)
+            .collect();
+        let mut md = Md {
+            law: HertzMindlin::new(&params.material),
+            neighbors: VerletList::new(1.0, params.skin)
+                .map_err(|source| MdError::Neighbors { step: 0, source })?,
+            acc: vec![Accumulator::default(); params.threads],
+            pool: thread_pool(params.threads)?,
+            params,
+            dt,
+            cell,
+            cell_rate: DVec3::ZERO,
+            cell_accel: DVec3::ZERO,
+            dynamics,
+            s: beads.s,
+            sdot,
+            omega,
+            mobility,
+            store: ContactStore::default(),
+            virial: DVec3::ZERO,
+            step: 0,
+            time: 0.0,
+            scratch_force: vec![DVec3::ZERO; n],
+            scratch_torque: vec![DVec3::ZERO; n],
+        };
+        md.store.stash_records(&contacts, 1.0);
+        md.relist()?;
+        md.evaluate_forces(0.0)?;
+        md.cell_accel = md.cell_acceleration(md.volume_stress_kinetic());
+        Ok(md)
+    }
+
+    /// Advances by one time step (velocity Verlet, see the crate docs).
+    pub fn step(&mut self) -> Result<(), MdError> {
+        let half = 0.5 * self.dt;
+        self.kick_beads(half)?;
+        self.kick_cell(half);
+        self.drift()?;
+        if !self.neighbors.is_valid(&self.cell, &self.s) {
+            self.rebuild_neighbors()?;
+        }
+        self.evaluate_forces(self.dt)?;
+        let kinetic = self.kick_beads(half)?;
+        self.cell_accel = self.cell_acceleration(kinetic);
+        self.kick_cell(half);
+        self.step += 1;
+        self.time += self.dt;
+        Ok(())
+    }
+
+    /// Steps until `criteria` hold or `max_time` (in τ) has elapsed, calling
+    /// `observer` at every check (every `criteria.check_interval`).
+    pub fn run(
+        &mut self,
+        criteria: &Equilibrium,
+        max_time: f64,
+        observer: &mut dyn FnMut(&Observation),
+    ) -> Result<RunReport, MdError> {
+        let start = (self.step, self.time);
+        let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
+        loop {
+            let obs = self.observe();
+            observer(&obs);
+            let elapsed = self.time - start.1;
+            let outcome = if criteria.is_met(&obs.state) {
+                Some(RunOutcome::Equilibrium)
+            } else if elapsed >= max_time {
+                Some(RunOutcome::TimeLimit)
+            } else {
+                None
+            };
+            if let Some(outcome) = outcome {
+                return Ok(RunReport {
+                    outcome,
+                    duration: elapsed,
+                    steps: self.step - start.0,
+                    last: obs,
+                    coordination: 2.0 * obs.contacts as f64 / self.n() as f64,
+                });
+            }
+            let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
+            for _ in 0..steps_per_check.min(remaining.max(1)) {
+                self.step()?;
+            }
+        }
+    }
+
+    /// The current packing: positions wrapped into the cell, velocities
+    /// `L·ṡ`, total forces and torques on the beads, and the touching
+    /// contacts sorted by (i, j) with their elastic N and tangential T.
+    pub fn packing(&self) -> Packing {
+        let lengths = self.cell.lengths();
+        let contacts = touching(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        )
+        .map(|(p, h, &n)| ContactRecord {
+            i: p.i,
+            j: p.j,
+            branch: h.normal * (1.0 - h.overlap),
+            normal_force: n,
+            tangential: h.tangential,
+        })
+        .collect();
+        Packing {
+            cell: self.cell,
+            diameter: 1.0,
+            beads: Beads {
+                s: self.s.iter().map(|s| Cell::wrap(*s)).collect(),
+                vel: self.sdot.iter().map(|v| *v * lengths).collect(),
+                omega: self.omega.clone(),
+                force: self.acc[0].force.clone(),
+                torque: self.acc[0].torque.clone(),
+            },
+            contacts,
+            material: self.params.material,
+        }
+    }
+
+    /// The current observation (criteria values, Φ, pressures, contacts, I).
+    pub fn observe(&mut self) -> Observation {
+        let elastic = self.elastic_stress();
+        let kinetic = self.kinetic_stress();
+        let stress_error = self.dynamics.map_or(0.0, |d| {
+            let diag = DVec3::new(elastic.x_axis.x, elastic.y_axis.y, elastic.z_axis.z);
+            ((diag - d.stresses).abs() / d.stresses).max_element()
+        });
+        let (max_force, max_moment) = self.unbalanced_loads();
+        let tau = 1.0 / self.params.cell.reference_pressure().sqrt();
+        let kinetic_energy = self.kinetic_energy();
+        Observation {
+            step: self.step,
+            time: self.time,
+            solid_fraction: self.cell.solid_fraction(self.n(), 1.0),
+            lengths: self.cell.lengths(),
+            pressure_elastic: trace(&elastic) / 3.0,
+            pressure_kinetic: trace(&kinetic) / 3.0,
+            contacts: self.contact_count(),
+            inertia_number: (self.cell_rate / self.cell.lengths()).abs().max_element() * tau,
+            state: EquilibriumState {
+                max_force,
+                max_moment,
+                stress_error,
+                kinetic_energy_per_bead: kinetic_energy / self.n() as f64,
+            },
+        }
+    }
+
+    /// Average stress tensor of eq. 8, entry (α, β) = σ_αβ, in P: kinetic
+    /// part (velocities relative to the affine motion) plus contact part
+    /// with the total (elastic + viscous) contact forces.
+    pub fn stress(&self) -> DMat3 {
+        let (virial, _) = contact_virial(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.total_normal,
+        );
+        virial / self.cell.volume() + self.kinetic_stress()
+    }
+
+    /// Elastic contact part of eq. 8 (Hertz N and elastic T only), in P.
+    pub fn elastic_stress(&self) -> DMat3 {
+        let (virial, _) = contact_virial(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        );
+        virial / self.cell.volume()
+    }
+
+    /// Kinetic part of eq. 8, `Σ m (L ṡ) ⊗ (L ṡ) / Ω`, in P.
+    pub fn kinetic_stress(&self) -> DMat3 {
+        let l = self.cell.lengths();
+        kinetic_tensor(self.sdot.iter().map(|v| *v * l)) / self.cell.volume()
+    }
+
+    /// Kinetic energy of translation (relative to the affine motion) and
+    /// rotation, in Pa³.
+    pub fn kinetic_energy(&self) -> f64 {
+        let l = self.cell.lengths();
+        let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
+        let rotation: f64 = self.omega.iter().map(|w| w.length_squared()).sum();
+        0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
+    }
+
+    /// Elastic energy of the contacts, `Σ (2/15)Ẽ√a h^{5/2} + T²/(2K_T)`
+    /// (eq. 24 and A1), in Pa³ (the PΩ term of eq. 24 is not included).
+    pub fn elastic_energy(&self) -> f64 {
+        touching(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        )
+        .map(|(_, h, _)| self.law.elastic_energy(h.overlap, h.tangential))
+        .sum()
+    }
+
+    /// Total linear momentum `Σ m L ṡ`, in m a/τ.
+    pub fn momentum(&self) -> DVec3 {
+        let l = self.cell.lengths();
+        self.sdot.iter().map(|v| *v * l).sum()
+    }
+
+    /// Number of beads.
+    pub fn n(&self) -> usize {
+        self.s.len()
+    }
+
+    /// Time step, in τ.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Time since the engine was built, in τ.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken since the engine was built.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// The cell.
+    pub fn cell(&self) -> &Cell {
+        &self.cell
+    }
+
+    /// Cell length rates L̇, in a/τ.
+    pub fn cell_rate(&self) -> DVec3 {
+        self.cell_rate
+    }
+
+    /// The parameters in force.
+    pub fn params(&self) -> &MdParams {
+        &self.params
+    }
+
+    /// Replaces the contact material mid-run (procedure B lowers µ). Stored
+    /// tangential forces are kept and meet the new Coulomb limit at the next
+    /// step. The time step is re-derived from the rule in the parameters.
+    pub fn set_material(&mut self, material: Material) -> Result<(), MdError> {
+        let dt = self
+            .params
+            .time_step
+            .resolve(&material, self.params.cell.reference_pressure())?;
+        self.params.material = material;
+        self.law = HertzMindlin::new(&material);
+        self.dt = dt;
+        Ok(())
+    }
+
+    /// Replaces the cell control (prescribed stresses, M, I_max) mid-run; a
+    /// fixed cell stops at once.
+    pub fn set_cell_control(&mut self, control: CellControl) -> Result<(), MdError> {
+        let mut params = self.params.clone();
+        params.cell = control;
+        params.validate()?;
+        self.dynamics = match &control {
+            CellControl::Fixed => None,
+            CellControl::Stress(c) => Some(CellDynamics::new(c, self.n())),
+        };
+        self.params = params;
+        if self.dynamics.is_none() {
+            self.cell_rate = DVec3::ZERO;
+        }
+        self.cell_accel = self.cell_acceleration(self.volume_stress_kinetic());
+        Ok(())
+    }
+
+    /// Sets every bead velocity, spin and the cell rate to zero.
+    pub fn zero_velocities(&mut self) {
+        self.sdot.fill(DVec3::ZERO);
+        self.omega.fill(DVec3::ZERO);
+        self.cell_rate = DVec3::ZERO;
+    }
+
+    /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
+    /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
+    /// a displacement per step beyond half the skin.
+    fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
+        let l = self.cell.lengths();
+        let inv_l = 1.0 / l;
+        let frictional = self.law.friction().is_frictional();
+        let limit = 0.5 * self.params.skin / self.dt;
+        let limit2 = limit * limit;
+        let mut kinetic = DVec3::ZERO;
+        let acc = &self.acc[0];
+        let mut too_fast = None;
+        for (b, (v, m)) in self.sdot.iter_mut().zip(&self.mobility).enumerate() {
+            *v += (h * m) * acc.force[b] * inv_l;
+            let real = *v * l;
+            let v2 = real * real;
+            kinetic += v2;
+            // Catches NaN as well as speeding beads.
+            if v2.element_sum().is_nan() || v2.element_sum() > limit2 {
+                too_fast = Some((b, real));
+                break;
+            }
+        }
+        if let Some((b, real)) = too_fast {
+            return Err(self.speed_error(b, real));
+        }
+        if frictional {
+            let hi = h / MOMENT_OF_INERTIA;
+            for (b, (w, m)) in self.omega.iter_mut().zip(&self.mobility).enumerate() {
+                *w += (hi * m) * acc.torque[b];
+                if !w.is_finite() {
+                    return Err(MdError::NonFinite {
+                        step: self.step,
+                        bead: b as u32,
+                    });
+                }
+            }
+        }
+        Ok(kinetic)
+    }
+
+    fn speed_error(&self, bead: usize, velocity: DVec3) -> MdError {
+        if velocity.is_finite() {
+            MdError::TooFast {
+                step: self.step,
+                bead: bead as u32,
+                displacement: velocity.length() * self.dt,
+                skin: self.params.skin,
+            }
+        } else {
+            MdError::NonFinite {
+                step: self.step,
+                bead: bead as u32,
+            }
+        }
+    }
+
+    /// `L̇ += h L̈`, then the strain-rate cap.
+    fn kick_cell(&mut self, h: f64) {
+        if let Some(d) = &self.dynamics {
+            self.cell_rate = d.cap(self.cell_rate + h * self.cell_accel, self.cell.lengths());
+        }
+    }
+
+    /// `s += dt ṡ`, `L += dt L̇`.
+    fn drift(&mut self) -> Result<(), MdError> {
+        let dt = self.dt;
+        for (s, v) in self.s.iter_mut().zip(&self.sdot) {
+            *s += dt * *v;
+        }
+        if self.dynamics.is_some() {
+            let lengths = self.cell.lengths() + dt * self.cell_rate;
+            let min = 2.0 * (1.0 + self.params.skin);
+            if !lengths.is_finite() || lengths.min_element() <= min {
+                return Err(MdError::Cell {
+                    step: self.step,
+                    lengths,
+                    reason: format!("each length must exceed 2(a + skin) = {min} a"),
+                });
+            }
+            self.cell = Cell::new(lengths).map_err(|e| MdError::Cell {
+                step: self.step,
+                lengths,
+                reason: e.to_string(),
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Rebuilds the list, carrying the histories over.
+    fn rebuild_neighbors(&mut self) -> Result<(), MdError> {
+        self.store.stash(self.neighbors.pairs());
+        self.relist()
+    }
+
+    /// Wraps the positions, builds the list and lays the stashed histories
+    /// onto it.
+    fn relist(&mut self) -> Result<(), MdError> {
+        for s in &mut self.s {
+            *s = Cell::wrap(*s);
+        }
+        self.neighbors
+            .build(&self.cell, &self.s)
+            .map_err(|source| MdError::Neighbors {
+                step: self.step,
+                source,
+            })?;
+        self.store.restore(self.neighbors.pairs());
+        Ok(())
+    }
+
+    /// Contact forces at the current positions (relative motion accrued over
+    /// `dt`), reduced into `acc[0]`, plus the external forces.
+    fn evaluate_forces(&mut self, dt: f64) -> Result<(), MdError> {
+        let view = BeadView {
+            lengths: self.cell.lengths(),
+            strain_rate: self.cell_rate / self.cell.lengths(),
+            s: &self.s,
+            sdot: &self.sdot,
+            omega: &self.omega,
+            dt,
+        };
+        let pairs = self.neighbors.pairs();
+        let (law, store, acc) = (&self.law, &mut self.store, &mut self.acc);
+        match &self.pool {
+            None => evaluate_contacts(law, &view, pairs, store, acc),
+            Some(pool) => pool.install(|| evaluate_contacts(law, &view, pairs, store, acc)),
+        }
+        let (first, rest) = self.acc.split_at_mut(1);
+        let total = &mut first[0];
+        for other in rest.iter() {
+            for (f, g) in total.force.iter_mut().zip(&other.force) {
+                *f += *g;
+            }
+            for (t, u) in total.torque.iter_mut().zip(&other.torque) {
+                *t += *u;
+            }
+            total.virial += other.virial;
+            if other.deepest.2 > total.deepest.2 {
+                total.deepest = other.deepest;
+            }
+        }
+        for ExternalForce { bead, force } in &self.params.external_forces {
+            total.force[*bead as usize] += *force;
+        }
+        self.virial = total.virial;
+        let (i, j, overlap) = total.deepest;
+        if overlap > self.params.max_overlap {
+            return Err(MdError::Overlap {
+                step: self.step,
+                i,
+                j,
+                overlap,
+                limit: self.params.max_overlap,
+            });
+        }
+        Ok(())
+    }
+
+    /// Σ m (L ṡ)² per axis.
+    fn volume_stress_kinetic(&self) -> DVec3 {
+        let l = self.cell.lengths();
+        self.sdot.iter().map(|v| (*v * l) * (*v * l)).sum()
+    }
+
+    /// L̈ of eq. 7 from the kinetic term and the stored contact virial.
+    fn cell_acceleration(&self, kinetic: DVec3) -> DVec3 {
+        self.dynamics.map_or(DVec3::ZERO, |d| {
+            d.acceleration(self.cell.lengths(), kinetic + self.virial)
+        })
+    }
+
+    /// Largest net elastic force (with external forces) and moment on a
+    /// mobile bead.
+    fn unbalanced_loads(&mut self) -> (f64, f64) {
+        self.scratch_force.fill(DVec3::ZERO);
+        self.scratch_torque.fill(DVec3::ZERO);
+        for ExternalForce { bead, force } in &self.params.external_forces {
+            self.scratch_force[*bead as usize] += *force;
+        }
+        for (p, h, &n) in touching(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        ) {
+            let on_j = h.normal * n + h.tangential;
+            let torque = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
+            self.scratch_force[p.j as usize] += on_j;
+            self.scratch_force[p.i as usize] -= on_j;
+            self.scratch_torque[p.i as usize] += torque;
+            self.scratch_torque[p.j as usize] += torque;
+        }
+        let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
+        let max_force = (self.scratch_force.iter().zip(&self.mobility))
+            .map(mobile)
+            .fold(0.0, f64::max);
+        let max_moment = (self.scratch_torque.iter().zip(&self.mobility))
+            .map(mobile)
+            .fold(0.0, f64::max);
+        (max_force, max_moment)
+    }
+
+    /// Number of touching pairs (positive deflection).
+    pub fn contact_count(&self) -> usize {
+        self.store.history.iter().filter(|h| h.overlap > 0.0).count()
+    }
+}
+
+/// A pool of `threads` threads, or none for one thread.
+fn thread_pool(threads: usize) -> Result<Option<Arc<ThreadPool>>, MdError> {
+    if threads <= 1 {
+        return Ok(None);
+    }
+    ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map(|pool| Some(Arc::new(pool)))
+        .map_err(|e| MdError::Threads {
+            threads,
+            reason: e.to_string(),
+        })
+}
+
+fn trace(m: &DMat3) -> f64 {
+    m.x_axis.x + m.y_axis.y + m.z_axis.z
+}
+
+fn bead_index(field: &'static str, bead: u32, n: usize) -> MdError {
+    MdError::BeadIndex { field, bead, n }
+}
+
+/// Checks the packing and returns its number of beads.
+fn check_packing(packing: &Packing) -> Result<usize, MdError> {
+    if packing.diameter != 1.0 {
+        return Err(MdError::Packing(format!(
+            "bead diameter is {}, the engine works in units of a (diameter 1)",
+            packing.diameter
+        )));
+    }
+    let beads = &packing.beads;
+    if !beads.is_consistent() {
+        return Err(MdError::Packing(
+            "bead columns have different lengths".into(),
+        ));
+    }
+    let n = beads.len();
+    if n < 2 {
+        return Err(MdError::Packing(format!("{n} beads: need at least 2")));
+    }
+    let finite = |v: &[DVec3]| v.iter().position(|x| !x.is_finite());
+    for (name, column) in [("s", &beads.s), ("vel", &beads.vel), ("omega", &beads.omega)] {
+        if let Some(b) = finite(column) {
+            return Err(MdError::Packing(format!("bead {b}: `{name}` is not finite")));
+        }
+    }
+    let sorted = packing
+        .contacts
+        .windows(2)
+        .all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j));
+    if let Some(c) = packing.contacts.iter().find(|c| c.i >= c.j || c.j as usize >= n) {
+        return Err(MdError::Packing(format!(
+            "contact ({}, {}) needs i < j < n = {n}",
+            c.i, c.j
+        )));
+    }
+    if !sorted {
+        return Err(MdError::Packing("contacts are not sorted by (i, j)".into()));
+    }
+    Ok(n)
+}
+
+/// 0 for frozen beads, 1 for mobile ones.
+fn mobility(params: &MdParams, n: usize) -> Result<Vec<f64>, MdError> {
+    match params.frozen.len() {
+        0 => Ok(vec![1.0; n]),
+        len if len == n => Ok(params
+            .frozen
+            .iter()
+            .map(|&f| if f { 0.0 } else { 1.0 })
+            .collect()),
+        len => Err(MdError::Packing(format!(
+            "frozen mask has {len} entries for {n} beads"
+        ))),
+    }
+}

@@ -1,0 +1,57 @@
+//! Stress-controlled molecular dynamics of Hertz–Mindlin beads in a periodic
+//! rectangular cell: the engine that assembles every packing of Agnolin &
+//! Roux (2007).
+//!
+//! What it does: [`Md`] integrates equal beads (a = 1, m = 1, moment of
+//! inertia m a²/10) with contacts evaluated by
+//! [`isopack_contact::HertzMindlin::update`], in a cell whose lengths L_α
+//! follow the stress-control equation of motion:
+//!
+//! - beads, eq. 6 without the Parrinello–Rahman L̇ term (as in the paper):
+//!   `r_i = L·s_i`, `m s̈_i = L⁻¹ F_i`, `I ω̇_i = Γ_i`;
+//! - cell, eq. 7: `M L̈_α = (1/L_α)[L_α² Σ_i m (ṡ_i^α)² + Σ_{i<j} F_ij^α r_ij^α]
+//!   − (Ω/L_α) Σ_α`, M = n m by default, with each `|L̇_α/L_α|` clipped so
+//!   that the inertia number of eq. 23 stays below I_max;
+//! - stress, eq. 8 (kinetic + contact parts) as an observable
+//!   ([`Md::stress`], [`Md::elastic_stress`]);
+//! - contact relative velocities include the affine part `(L̇/L)·r_ij`, so
+//!   viscous forces and tangential increments see the cell deformation;
+//! - equilibrium criteria of Sec. III B 2 and IV B ([`Equilibrium`]), checked
+//!   by [`Md::run`], which reports periodic [`Observation`]s.
+//!
+//! Integrator: velocity Verlet in fractional coordinates, for the beads and
+//! the three lengths together (half kick with F(t) and L̈(t), drift of s and
+//! L, forces at t + dt, half kick). Contact forces at t + dt use the
+//! half-step velocities for the viscous force and the slip (the usual DEM
+//! choice); L̈ uses the full-step kinetic term. It assumes forces smooth over
+//! a step (dt a small fraction of the Hertz contact time, see [`TimeStep`]).
+//! With ζ = 0, µ = 0 and a fixed cell it is symplectic: energy (kinetic +
+//! eq. 24 elastic) is conserved up to O(dt²) fluctuations without drift, and
+//! momentum to round-off (pair forces are applied as exact opposites).
+//!
+//! Tangential histories live in flat arrays parallel to the Verlet list and
+//! are carried over rebuilds in linear time; a history is dropped only when
+//! its pair separates. Frozen beads keep their fractional coordinates;
+//! constant external forces can act on chosen beads (treatment II of
+//! rattlers, Sec. III E 1).
+//!
+//! What it does not: no contact law (isopack-contact), no neighbour search
+//! (isopack-neighbors), no rattler analysis, no file access, no printing.
+
+mod contacts;
+mod engine;
+mod equilibrium;
+mod error;
+mod forces;
+mod params;
+mod stress;
+mod workload;
+
+pub use engine::Md;
+pub use equilibrium::{Equilibrium, EquilibriumState, Observation, RunOutcome, RunReport};
+pub use error::MdError;
+pub use params::{
+    CellControl, ExternalForce, MdParams, StressControl, TimeStep, DEFAULT_TIME_STEP_FRACTION,
+    STIFF_CONTACT_FORCE_RATIO,
+};
+pub use workload::{compressed_random_packing, random_loose_packing};

@@ -1,0 +1,59 @@
+//! Reproducible packings for tests, examples and benchmarks.
+
+use glam::DVec3;
+use isopack_core::{Beads, Cell, Material, Packing};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::{Equilibrium, Md, MdError, MdParams};
+
+/// `n` beads at rest, placed by random sequential addition (no overlap) in
+/// a cube at solid fraction `phi`, seeded by `seed` (ChaCha8). `phi` must be
+/// loose (≲ 0.35) for the placement to finish quickly; not a gas state of
+/// the paper (that comes from event-driven melting of a crystal).
+pub fn random_loose_packing(
+    n: usize,
+    phi: f64,
+    seed: u64,
+    material: Material,
+) -> Result<Packing, MdError> {
+    let cell = Cell::cubic_for_solid_fraction(n, 1.0, phi)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut s: Vec<DVec3> = Vec::with_capacity(n);
+    while s.len() < n {
+        let candidate = DVec3::new(rng.random(), rng.random(), rng.random());
+        if s
+            .iter()
+            .all(|other| cell.separation(*other, candidate).length_squared() > 1.0)
+        {
+            s.push(candidate);
+        }
+    }
+    Ok(Packing {
+        cell,
+        diameter: 1.0,
+        beads: Beads::at_rest(s),
+        contacts: Vec::new(),
+        material,
+    })
+}
+
+/// A dense packing: [`random_loose_packing`] at Φ = 0.3, compressed with the
+/// default parameters for `material` (isotropic P = 1, M = n m, no cap) for
+/// `time` τ. Φ passes 0.6 after about 10 τ at n = 4000; the result is
+/// dense and moving, not equilibrated.
+pub fn compressed_random_packing(
+    n: usize,
+    seed: u64,
+    material: Material,
+    time: f64,
+) -> Result<Packing, MdError> {
+    let gas = random_loose_packing(n, 0.3, seed, material)?;
+    let mut md = Md::new(gas, MdParams::new(material))?;
+    let criteria = Equilibrium {
+        check_interval: time,
+        ..Equilibrium::paper()
+    };
+    md.run(&criteria, time, &mut |_| {})?;
+    Ok(md.packing())
+}

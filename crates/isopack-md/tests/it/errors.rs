@@ -1,0 +1,95 @@
+//! Bad input and exploding runs are reported as errors naming the bead, the
+//! pair or the field, and the step.
+
+use isopack_core::{Beads, Cell, DVec3, Friction, Packing};
+use isopack_md::{CellControl, ExternalForce, Md, MdError, MdParams, StressControl};
+
+use crate::common::glass;
+
+fn two_beads(gap: f64, cell_edge: f64) -> Packing {
+    let cell = Cell::cubic(cell_edge).unwrap();
+    let s = vec![
+        DVec3::new(0.3, 0.5, 0.5),
+        DVec3::new(0.3 + (1.0 + gap) / cell_edge, 0.5, 0.5),
+    ];
+    Packing {
+        cell,
+        diameter: 1.0,
+        beads: Beads::at_rest(s),
+        contacts: Vec::new(),
+        material: glass(Friction::None, 0.98),
+    }
+}
+
+fn fixed(material_friction: Friction) -> MdParams {
+    let mut params = MdParams::new(glass(material_friction, 0.98));
+    params.cell = CellControl::Fixed;
+    params
+}
+
+#[test]
+fn a_deep_overlap_names_the_pair_and_the_step() {
+    let err = Md::new(two_beads(-0.1, 5.0), fixed(Friction::None)).unwrap_err();
+    match err {
+        MdError::Overlap { step, i, j, overlap, .. } => {
+            assert_eq!((step, i, j), (0, 0, 1));
+            assert!((overlap - 0.1).abs() < 1e-12);
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn a_bead_outrunning_the_skin_is_named() {
+    let mut packing = two_beads(2.0, 6.0);
+    packing.beads.vel[1] = DVec3::new(0.0, 1e3, 0.0);
+    let mut md = Md::new(packing, fixed(Friction::None)).unwrap();
+    match md.step().unwrap_err() {
+        MdError::TooFast { step, bead, .. } => assert_eq!((step, bead), (0, 1)),
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn non_finite_input_is_rejected_with_the_bead() {
+    let mut packing = two_beads(0.5, 5.0);
+    packing.beads.vel[1].x = f64::NAN;
+    let err = Md::new(packing, fixed(Friction::None)).unwrap_err();
+    assert!(err.to_string().contains("bead 1"), "{err}");
+}
+
+#[test]
+fn inconsistent_parameters_are_rejected() {
+    let mut params = fixed(Friction::None);
+    params.frozen = vec![true; 3];
+    let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
+    assert!(err.to_string().contains("frozen mask has 3 entries"), "{err}");
+
+    let mut params = fixed(Friction::None);
+    params.external_forces = vec![ExternalForce { bead: 7, force: DVec3::X }];
+    let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
+    assert_eq!(err, MdError::BeadIndex { field: "external_forces", bead: 7, n: 2 });
+
+    let mut params = fixed(Friction::None);
+    params.skin = -1.0;
+    let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
+    assert!(err.to_string().contains("`skin`"), "{err}");
+
+    let mut params = MdParams::new(glass(Friction::None, 0.98));
+    params.cell = CellControl::Stress(StressControl {
+        max_inertia_number: Some(0.0),
+        ..StressControl::isotropic(1.0)
+    });
+    let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
+    assert!(err.to_string().contains("max_inertia_number"), "{err}");
+
+    let mut packing = two_beads(0.5, 5.0);
+    packing.diameter = 2.0;
+    assert!(Md::new(packing, fixed(Friction::None)).is_err());
+}
+
+#[test]
+fn a_cell_too_small_for_the_neighbour_list_is_reported() {
+    let err = Md::new(two_beads(0.05, 2.1), fixed(Friction::None)).unwrap_err();
+    assert!(matches!(err, MdError::Neighbors { step: 0, .. }), "{err}");
+}

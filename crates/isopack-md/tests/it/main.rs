@@ -1,0 +1,15 @@
+//! Integration tests of isopack-md: closed forms, conservation laws,
+//! brute-force references and invariances.
+
+mod collision;
+mod common;
+mod compression;
+mod constraints;
+mod determinism;
+mod energy;
+mod errors;
+mod history;
+mod invariance;
+mod lattice;
+mod strain_rate;
+mod stress;

@@ -1,0 +1,251 @@
+//! The pair search over the linked cells: a half stencil walked as x-row
+//! strips, with a branch-free distance scan.
+
+use glam::DVec3;
+
+use super::Bins;
+use crate::NeighborPair;
+
+/// The half stencil as strips along x. With cells numbered x fastest, the 13
+/// offsets `o > 0` in (z, y, x) lexicographic order are the whole x-rows
+/// `(oy, oz)` below (3 cells each, contiguous in the sorted arrays unless
+/// they wrap) and the single cell `+x` of the home row; with the home cell
+/// they visit every unordered pair of neighbouring cells once.
+const FULL_ROWS: [(i8, i8); 4] = [(-1, 1), (0, 1), (1, 1), (1, 0)];
+
+/// Home tail (+x merged when it does not wrap), +x when it wraps, and
+/// 4 full rows × at most 3 wrapped pieces.
+const MAX_STRIPS: usize = 14;
+
+impl Bins {
+    /// Appends every pair closer than `range` (centre distance, real units)
+    /// to `out`, each once, `i < j`, in no particular order.
+    pub(crate) fn search(&mut self, lengths: DVec3, range: f64, out: &mut Vec<NeighborPair>) {
+        let [mx, my, mz] = self.dims;
+        let range2 = range * range;
+        let x_pieces: Vec<XPieces> = (0..mx).map(|cx| XPieces::new(cx, mx)).collect();
+        let mut hits = std::mem::take(&mut self.hits);
+        let mut strips = [Strip::EMPTY; MAX_STRIPS];
+        for cz in 0..mz {
+            for cy in 0..my {
+                let rows = FULL_ROWS.map(|(oy, oz)| {
+                    let (ny, wy) = step(cy, oy, my);
+                    let (nz, wz) = step(cz, oz, mz);
+                    ((nz * my + ny) * mx, [wy, wz])
+                });
+                let home_row = (cz * my + cy) * mx;
+                for (cx, pieces) in x_pieces.iter().enumerate() {
+                    let (count, home_end) = self.strips(home_row, cx, &rows, pieces, &mut strips);
+                    let strips = &strips[..count];
+                    self.search_home_cell(strips, home_end, lengths, range2, &mut hits, out);
+                }
+            }
+        }
+        self.hits = hits;
+    }
+
+    /// The strips of home cell `cx` of `home_row`: `strips[0]` is the home
+    /// cell (extended by its +x neighbour when that does not wrap), then the
+    /// rest of the half stencil, empty strips left out. Returns the count
+    /// (0 if the home cell is empty) and the end of the home cell's run.
+    fn strips(
+        &self,
+        home_row: usize,
+        cx: usize,
+        rows: &[(usize, [i8; 2]); 4],
+        pieces: &XPieces,
+        strips: &mut [Strip; MAX_STRIPS],
+    ) -> (usize, usize) {
+        let mx = self.dims[0];
+        let home = home_row + cx;
+        let plus_x_inside = cx + 1 < mx;
+        let end_cell = home + 1 + usize::from(plus_x_inside);
+        let (start, home_end) = (self.cell_start[home], self.cell_start[home + 1]);
+        if start == home_end {
+            return (0, 0);
+        }
+        strips[0] = Strip::new(start, self.cell_start[end_cell], [0; 3]);
+        let mut count = 1;
+        if !plus_x_inside {
+            count = self.push(home_row, (0, 0, 1), [0, 0], strips, count);
+        }
+        for &(row, wyz) in rows {
+            for &piece in &pieces.pieces[..pieces.count] {
+                count = self.push(row, piece, wyz, strips, count);
+            }
+        }
+        (count, home_end as usize)
+    }
+
+    /// Appends cells `lo..=hi` of `row` seen through shift `(wx, wy, wz)`,
+    /// if any bead is in them.
+    fn push(
+        &self,
+        row: usize,
+        (lo, hi, wx): (usize, usize, i8),
+        [wy, wz]: [i8; 2],
+        strips: &mut [Strip; MAX_STRIPS],
+        count: usize,
+    ) -> usize {
+        let (start, end) = (self.cell_start[row + lo], self.cell_start[row + hi + 1]);
+        if start == end {
+            return count;
+        }
+        strips[count] = Strip::new(start, end, [wx, wy, wz]);
+        count + 1
+    }
+
+    /// All pairs with a bead of the home cell `strips[0]` as first member.
+    fn search_home_cell(
+        &self,
+        strips: &[Strip],
+        home_end: usize,
+        lengths: DVec3,
+        range2: f64,
+        hits: &mut Vec<u64>,
+        out: &mut Vec<NeighborPair>,
+    ) {
+        let Some(home) = strips.first() else {
+            return;
+        };
+        let candidates: usize = strips.iter().map(|s| (s.end - s.start) as usize).sum();
+        if hits.len() < candidates {
+            hits.resize(candidates, 0);
+        }
+        for a in home.start as usize..home_end {
+            let pa = self.pos[a];
+            // Later beads of the home cell (and the +x cell merged with it).
+            let mut kept = self.scan::<false>(pa, a + 1, home, 0, lengths, range2, hits, 0);
+            for (id, strip) in strips.iter().enumerate().skip(1) {
+                let start = strip.start as usize;
+                kept = if strip.cells == [0; 3] {
+                    self.scan::<false>(pa, start, strip, id, lengths, range2, hits, kept)
+                } else {
+                    self.scan::<true>(pa, start, strip, id, lengths, range2, hits, kept)
+                };
+            }
+            for &hit in &hits[..kept] {
+                let (b, id) = ((hit & 0xffff_ffff) as usize, (hit >> 32) as usize);
+                out.push(self.pair(a, b, strips[id].cells));
+            }
+        }
+    }
+
+    /// Records in `hits[kept..]` the beads `b` of `strip` from `start` on
+    /// whose image is closer than the range to `pa`, as `b | id << 32`;
+    /// returns the new count. Branch-free: each candidate is written and
+    /// kept by advancing the count. `SHIFTED = false` skips adding a zero
+    /// shift (bit-identical, as x + 0 = x). With one cell along an axis a
+    /// bead may meet its own image, at distance ≥ min L > range: not kept.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn scan<const SHIFTED: bool>(
+        &self,
+        pa: DVec3,
+        start: usize,
+        strip: &Strip,
+        id: usize,
+        lengths: DVec3,
+        range2: f64,
+        hits: &mut [u64],
+        mut kept: usize,
+    ) -> usize {
+        let end = strip.end as usize;
+        let tag = (id as u64) << 32;
+        for (b, &pb) in (start..end).zip(&self.pos[start..end]) {
+            // Same operation order as Cell::separation: (s_j − s_i) − round(…).
+            let d = if SHIFTED { pb - pa + strip.shift } else { pb - pa };
+            hits[kept] = b as u64 | tag;
+            kept += usize::from((lengths * d).length_squared() < range2);
+        }
+        kept
+    }
+
+    /// The half-list entry for sorted beads `a`, `b` with cell shift `w`:
+    /// in input coordinates `s = p + ⌊s⌋` the image is `w + ⌊s_a⌋ − ⌊s_b⌋`.
+    fn pair(&self, a: usize, b: usize, w: [i8; 3]) -> NeighborPair {
+        let (fa, fb) = (self.floor[a], self.floor[b]);
+        let image: [i8; 3] = std::array::from_fn(|k| w[k] + fa[k] - fb[k]);
+        let (i, j) = (self.bead[a], self.bead[b]);
+        if i < j {
+            NeighborPair { i, j, image }
+        } else {
+            NeighborPair {
+                i: j,
+                j: i,
+                image: image.map(|x| -x),
+            }
+        }
+    }
+}
+
+/// A run of sorted beads (one cell or adjacent cells of an x-row) seen
+/// through one image shift, in cells and as a fractional vector.
+#[derive(Clone, Copy)]
+struct Strip {
+    start: u32,
+    end: u32,
+    cells: [i8; 3],
+    shift: DVec3,
+}
+
+impl Strip {
+    const EMPTY: Strip = Strip {
+        start: 0,
+        end: 0,
+        cells: [0; 3],
+        shift: DVec3::ZERO,
+    };
+
+    fn new(start: u32, end: u32, cells: [i8; 3]) -> Self {
+        let shift = DVec3::new(cells[0].into(), cells[1].into(), cells[2].into());
+        Strip {
+            start,
+            end,
+            cells,
+            shift,
+        }
+    }
+}
+
+/// The x-neighbours −1, 0, +1 of cell `cx` as runs of cells adjacent in
+/// memory with one shift each: one run inside the row, two at its ends,
+/// three when the row has a single cell.
+#[derive(Clone, Copy)]
+struct XPieces {
+    pieces: [(usize, usize, i8); 3],
+    count: usize,
+}
+
+impl XPieces {
+    fn new(cx: usize, mx: usize) -> Self {
+        let mut runs = XPieces {
+            pieces: [(0, 0, 0); 3],
+            count: 0,
+        };
+        for ox in -1..=1 {
+            let (nx, wx) = step(cx, ox, mx);
+            match runs.count.checked_sub(1).map(|k| &mut runs.pieces[k]) {
+                Some((_, hi, w)) if *w == wx && nx == *hi + 1 => *hi = nx,
+                _ => {
+                    runs.pieces[runs.count] = (nx, nx, wx);
+                    runs.count += 1;
+                }
+            }
+        }
+        runs
+    }
+}
+
+/// Neighbour of cell `c` at `offset` along an axis of `m` cells, and the
+/// image shift (−1, 0, +1) that brings it next to `c`.
+fn step(c: usize, offset: i8, m: usize) -> (usize, i8) {
+    let n = c as isize + offset as isize;
+    if n < 0 {
+        ((n + m as isize) as usize, -1)
+    } else if n as usize >= m {
+        (n as usize - m, 1)
+    } else {
+        (n as usize, 0)
+    }
+}

@@ -1,0 +1,33 @@
+//! Neighbour search for isopack: linked cells and a Verlet half list in a
+//! periodic rectangular box whose lengths change during compression.
+//!
+//! What it does: bins beads by fractional coordinates into cells at least
+//! `cutoff + skin` wide (re-dimensioned at every build, correct with one or
+//! two cells along an axis and for beads exactly on cell or box faces);
+//! lists every pair closer than `cutoff + skin` once (`i < j`), sorted by
+//! `(i, j)` in CSR rows, with the periodic image of each pair
+//! ([`VerletList`], [`NeighborPair`]); answers in O(n), without allocation,
+//! whether the list is still provably complete after bead moves *and* box
+//! deformation ([`VerletList::is_valid`], proof in the [`VerletList`] doc);
+//! and proposes a spatial (Morton) ordering of beads for cache locality
+//! ([`spatial_order`], [`permute`], [`invert_permutation`]).
+//!
+//! Sorted `(i, j)` order is the pair identity the MD engine relies on: the
+//! tangential history of each contact is carried from the old list to the
+//! new one by merging two sorted sequences in linear time.
+//!
+//! What it does not: no forces, no contact history, no integration, no
+//! files. It owns no paper equation; it serves the pair sums of eqs. 6–8
+//! (Sec. II B) with the `r = L·s` coordinates of that section.
+
+mod bins;
+mod counting;
+mod error;
+mod order;
+mod pair;
+mod verlet;
+
+pub use error::NeighborError;
+pub use order::{invert_permutation, permute, spatial_order};
+pub use pair::NeighborPair;
+pub use verlet::VerletList;

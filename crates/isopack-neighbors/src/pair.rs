@@ -1,0 +1,30 @@
+use glam::DVec3;
+
+/// One neighbour pair of the half list, `i < j`.
+///
+/// The separation from bead `i` to the listed image of bead `j` is
+/// `r_ij = cell.to_real(s[j] - s[i] + image)`, with `s` exactly as passed to
+/// [`VerletList::build`](crate::VerletList::build) (or as moved since, without
+/// re-wrapping), so the force loop needs no minimum-image rounding.
+/// Computing `s[j] - s[i] + pair.image_shift()` in that order reproduces the
+/// build's own arithmetic bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NeighborPair {
+    /// Lower bead index.
+    pub i: u32,
+    /// Higher bead index.
+    pub j: u32,
+    /// Periodic image of `j` seen from `i`, in cell lengths along each axis.
+    pub image: [i8; 3],
+}
+
+impl NeighborPair {
+    /// The image as a fractional shift vector (each component an integer).
+    pub fn image_shift(&self) -> DVec3 {
+        DVec3::new(
+            f64::from(self.image[0]),
+            f64::from(self.image[1]),
+            f64::from(self.image[2]),
+        )
+    }
+}

@@ -1,0 +1,251 @@
+use glam::DVec3;
+use isopack_core::Cell;
+
+use crate::bins::Bins;
+use crate::counting::counting_sort;
+use crate::{NeighborError, NeighborPair};
+
+/// Relative floating-point allowance of the validity criterion, times
+/// (cutoff + skin + largest box length): covers the rounding of positions of
+/// order L and of the distances the build compared.
+const ROUNDING_ALLOWANCE: f64 = 1e-12;
+
+/// A Verlet half list with skin δ in a periodic rectangular box whose lengths
+/// may change between builds.
+///
+/// [`build`](Self::build) lists every pair whose centre distance is below
+/// `cutoff + skin`, once, with `i < j`, sorted by `(i, j)` (CSR rows =
+/// runs of equal `i`, see [`row_offsets`](Self::row_offsets)), and with the
+/// periodic image of each pair so the force loop needs no re-wrapping.
+///
+/// # Rebuild criterion (deforming box)
+///
+/// Let `s⁰, L⁰` be the positions and lengths at the last build and `s, L` the
+/// current ones, `u_i = s_i − s⁰_i` (no re-wrapping in between) and
+/// `d_i = |L·u_i|`. For any pair and any integer image `n`, with
+/// `Δs = s_j − s_i`, the current and build-time separations
+/// `r = L·(Δs + n)` and `r⁰ = L⁰·(Δs⁰ + n)` satisfy exactly
+///
+/// `r = Λ·r⁰ + L·u_j − L·u_i`, with `Λ = diag(L_α / L⁰_α)`,
+///
+/// hence `|r| ≥ λ_min·|r⁰| − d_i − d_j`, `λ_min = min_α L_α / L⁰_α`.
+/// Every pair-and-image that is *not* listed had `|r⁰| ≥ cutoff + skin`:
+/// either the pair is absent, so even its nearest image was that far, or it
+/// is another image of a listed pair, at least `L⁰_α / 2 > cutoff + skin`
+/// away since the build requires `L⁰_α > 2·(cutoff + skin)`. So no unlisted
+/// pair-and-image can be closer than `cutoff` while
+///
+/// `d₁ + d₂ ≤ λ_min·(cutoff + skin) − cutoff`,
+///
+/// `d₁ ≥ d₂` being the two largest displacements (two distinct beads). At
+/// fixed box this is the classic `max d ≤ skin/2`; a compression by a factor
+/// `λ_min < 1` uses up `(1 − λ_min)·(cutoff + skin)` of the skin; an
+/// expansion is credited. A rounding allowance of
+/// 1e-12·(cutoff + skin + max L) is subtracted from the right-hand side.
+/// This also shows that the listed image is the only one within `cutoff`.
+#[derive(Debug, Clone)]
+pub struct VerletList {
+    cutoff: f64,
+    skin: f64,
+    pairs: Vec<NeighborPair>,
+    row_offsets: Vec<u32>,
+    /// Positions and lengths at the last successful build.
+    reference: Vec<DVec3>,
+    reference_lengths: DVec3,
+    built: bool,
+    builds: u64,
+    bins: Bins,
+    /// Pairs in search order, before the sort into CSR rows.
+    unsorted: Vec<NeighborPair>,
+}
+
+impl VerletList {
+    /// An empty list (never valid until built). `cutoff`: interaction range
+    /// in bead diameters (1 for touching beads of diameter a = 1); `skin` δ:
+    /// extra range, in bead diameters. Both must be finite and > 0.
+    pub fn new(cutoff: f64, skin: f64) -> Result<Self, NeighborError> {
+        for (field, value) in [("cutoff", cutoff), ("skin", skin)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(NeighborError::InvalidParameter { field, value });
+            }
+        }
+        Ok(VerletList {
+            cutoff,
+            skin,
+            pairs: Vec::new(),
+            row_offsets: vec![0],
+            reference: Vec::new(),
+            reference_lengths: DVec3::ONE,
+            built: false,
+            builds: 0,
+            bins: Bins::default(),
+            unsorted: Vec::new(),
+        })
+    }
+
+    /// Full rebuild from fractional positions `s` (normally wrapped into
+    /// `[0,1)³`; coordinates within [-32, 32] are accepted and their images
+    /// accounted for). Errors if any box length is ≤ 2·(cutoff + skin), a
+    /// coordinate is not finite or out of range, or there are more than
+    /// `u32::MAX` beads. After an error the list is invalid until rebuilt.
+    /// Does not allocate once its buffers have grown to the system size.
+    pub fn build(&mut self, cell: &Cell, s: &[DVec3]) -> Result<(), NeighborError> {
+        self.built = false;
+        if u32::try_from(s.len()).is_err() {
+            return Err(NeighborError::TooManyBeads { count: s.len() });
+        }
+        let range = self.range();
+        let lengths = cell.lengths();
+        for (axis, length) in lengths.to_array().into_iter().enumerate() {
+            if length <= 2.0 * range {
+                return Err(NeighborError::BoxTooSmall {
+                    axis: axis + 1,
+                    length,
+                    minimum: 2.0 * range,
+                });
+            }
+        }
+        self.bins.bin(lengths, range, s)?;
+        self.unsorted.clear();
+        self.bins.search(lengths, range, &mut self.unsorted);
+        if u32::try_from(self.unsorted.len()).is_err() {
+            return Err(NeighborError::TooManyPairs {
+                count: self.unsorted.len(),
+            });
+        }
+        self.sort_into_rows(s.len());
+        self.reference.clear();
+        self.reference.extend_from_slice(s);
+        self.reference_lengths = lengths;
+        self.built = true;
+        self.builds += 1;
+        Ok(())
+    }
+
+    /// Counting sort by `i`, then each (short) row by `j`: linear time, and
+    /// the result is independent of the search order.
+    fn sort_into_rows(&mut self, n: usize) {
+        let pairs = &mut self.pairs;
+        pairs.resize(
+            self.unsorted.len(),
+            NeighborPair {
+                i: 0,
+                j: 0,
+                image: [0; 3],
+            },
+        );
+        let unsorted = &self.unsorted;
+        counting_sort(
+            unsorted.iter().map(|p| p.i as usize),
+            n,
+            &mut self.row_offsets,
+            |k, slot| pairs[slot] = unsorted[k],
+        );
+        for row in self.row_offsets.windows(2) {
+            pairs[row[0] as usize..row[1] as usize].sort_unstable_by_key(|p| p.j);
+        }
+    }
+
+    /// True while no pair closer than `cutoff` can be missing from the list
+    /// (the criterion in the type's doc). O(n), no allocation. `s` are the
+    /// current positions, moved from those of the last build without
+    /// re-wrapping; false if never built, if the bead count changed, or if
+    /// any displacement is not finite.
+    pub fn is_valid(&self, cell: &Cell, s: &[DVec3]) -> bool {
+        self.displacement_margin(cell, s) >= 0.0
+    }
+
+    /// How much the sum of the two largest displacements since the last
+    /// build may still grow (bead diameters) before the list must be
+    /// rebuilt; negative (possibly −∞) when it is invalid now. Same cost as
+    /// [`is_valid`](Self::is_valid).
+    pub fn displacement_margin(&self, cell: &Cell, s: &[DVec3]) -> f64 {
+        if !self.built || s.len() != self.reference.len() {
+            return f64::NEG_INFINITY;
+        }
+        let lengths = cell.lengths();
+        let (largest, second) = two_largest_displacements(lengths, s, &self.reference);
+        let stretch = (lengths / self.reference_lengths).min_element();
+        let allowance = ROUNDING_ALLOWANCE * (self.range() + lengths.max_element());
+        let margin = stretch * self.range() - self.cutoff - allowance - (largest + second);
+        if margin.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            margin
+        }
+    }
+
+    /// Rebuilds if the list is not valid for `s`; returns whether it did.
+    pub fn ensure_valid(&mut self, cell: &Cell, s: &[DVec3]) -> Result<bool, NeighborError> {
+        if self.is_valid(cell, s) {
+            return Ok(false);
+        }
+        self.build(cell, s)?;
+        Ok(true)
+    }
+
+    /// All pairs closer than `cutoff + skin` at the last build, sorted by
+    /// `(i, j)`, each once, `i < j`. Empty before the first build.
+    pub fn pairs(&self) -> &[NeighborPair] {
+        &self.pairs
+    }
+
+    /// CSR row starts: bead `i`'s pairs are
+    /// `pairs()[row_offsets()[i]..row_offsets()[i + 1]]` (n + 1 entries).
+    pub fn row_offsets(&self) -> &[u32] {
+        &self.row_offsets
+    }
+
+    /// The pairs of bead `i` with partners `j > i`. Empty if `i` is out of
+    /// range.
+    pub fn row(&self, i: usize) -> &[NeighborPair] {
+        match self.row_offsets.get(i..i + 2) {
+            Some(&[start, end]) => &self.pairs[start as usize..end as usize],
+            _ => &[],
+        }
+    }
+
+    /// Interaction range (bead diameters).
+    pub fn cutoff(&self) -> f64 {
+        self.cutoff
+    }
+
+    /// Skin δ (bead diameters).
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Number of successful builds since creation (for rebuild statistics).
+    pub fn build_count(&self) -> u64 {
+        self.builds
+    }
+
+    fn range(&self) -> f64 {
+        self.cutoff + self.skin
+    }
+}
+
+/// The two largest `|L·(s_i − s⁰_i)|` (real units), largest first; NaN if any
+/// displacement is NaN.
+fn two_largest_displacements(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
+    let (mut first, mut second) = (0.0f64, 0.0f64);
+    // Sum of squares: NaN iff some term is NaN (all terms are ≥ 0), which
+    // the comparisons below would silently skip.
+    let mut nan_witness = 0.0;
+    for (now, then) in s.iter().zip(reference) {
+        let d2 = (lengths * (*now - *then)).length_squared();
+        nan_witness += d2;
+        if d2 > second {
+            if d2 > first {
+                second = first;
+                first = d2;
+            } else {
+                second = d2;
+            }
+        }
+    }
+    if nan_witness.is_nan() {
+        return (f64::NAN, f64::NAN);
+    }
+    (first.sqrt(), second.sqrt())
+}

@@ -1,0 +1,144 @@
+//! The built list equals the brute-force minimum-image list exactly.
+
+use isopack_core::{fcc, Cell, DVec3};
+use isopack_neighbors::{NeighborPair, VerletList};
+use proptest::prelude::*;
+
+use crate::support::{brute_force, random_positions, systems};
+
+fn built(cell: &Cell, s: &[DVec3], cutoff: f64, skin: f64) -> VerletList {
+    let mut list = VerletList::new(cutoff, skin).expect("valid parameters");
+    list.build(cell, s).expect("box large enough");
+    list
+}
+
+/// CSR offsets are consistent with the pairs: row i holds exactly the pairs
+/// whose lower index is i.
+fn assert_rows_consistent(list: &VerletList, n: usize) {
+    let offsets = list.row_offsets();
+    assert_eq!(offsets.len(), n + 1);
+    assert_eq!(offsets[n] as usize, list.pairs().len());
+    for i in 0..n {
+        assert!(list.row(i).iter().all(|p| p.i as usize == i), "row {i}");
+        assert_eq!(
+            list.row(i).len(),
+            (offsets[i + 1] - offsets[i]) as usize,
+            "row {i}"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn list_equals_brute_force(sys in systems()) {
+        let list = built(&sys.cell, &sys.s, sys.cutoff, sys.skin);
+        let reference = brute_force(&sys.cell, &sys.s, sys.cutoff + sys.skin);
+        prop_assert_eq!(list.pairs(), reference.as_slice());
+        assert_rows_consistent(&list, sys.s.len());
+    }
+
+    /// Rebuilding the same list object after its box and bead count changed
+    /// gives what a fresh list gives (no stale buffers), and the same bits
+    /// twice.
+    #[test]
+    fn reused_list_equals_fresh_list(a in systems(), b in systems()) {
+        let mut list = VerletList::new(b.cutoff, b.skin).expect("valid parameters");
+        // a's box may be too small for b's range: an error must leave
+        // nothing behind either.
+        let _ = list.build(&a.cell, &a.s);
+        list.build(&b.cell, &b.s).expect("box large enough");
+        let fresh = built(&b.cell, &b.s, b.cutoff, b.skin);
+        prop_assert_eq!(list.pairs(), fresh.pairs());
+        prop_assert_eq!(list.row_offsets(), fresh.row_offsets());
+    }
+
+    /// Coordinates left unwrapped (shifted by whole periods, or just outside
+    /// [0,1)): the same pairs, and images that give the true separation.
+    #[test]
+    fn unwrapped_input_gives_same_pairs(sys in systems(), shifts in prop::collection::vec(-3i32..3, 3)) {
+        let wrapped = built(&sys.cell, &sys.s, sys.cutoff, sys.skin);
+        let shift = DVec3::new(shifts[0].into(), shifts[1].into(), shifts[2].into());
+        let moved: Vec<DVec3> = sys.s.iter().enumerate()
+            .map(|(k, &s)| if k % 2 == 0 { s + shift } else { s })
+            .collect();
+        let unwrapped = built(&sys.cell, &moved, sys.cutoff, sys.skin);
+        let ids = |l: &VerletList| l.pairs().iter().map(|p| (p.i, p.j)).collect::<Vec<_>>();
+        prop_assert_eq!(ids(&unwrapped), ids(&wrapped));
+        for p in unwrapped.pairs() {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let r = sys.cell.to_real(moved[j] - moved[i] + p.image_shift());
+            let expected = sys.cell.separation(sys.s[i], sys.s[j]);
+            prop_assert!((r - expected).length() < 1e-9 * sys.cell.lengths().max_element());
+        }
+    }
+}
+
+#[test]
+fn fcc_at_touching_density_has_twelve_neighbours_each() {
+    // At Φ_fcc = π/(3√2) the nearest-neighbour distance is exactly 1.
+    let (cell, s) = fcc(3, 1.0, std::f64::consts::PI / (3.0 * 2f64.sqrt())).expect("fcc");
+    let list = built(&cell, &s, 1.0, 0.05);
+    assert_eq!(list.pairs().len(), 12 * s.len() / 2);
+    let mut degree = vec![0; s.len()];
+    for p in list.pairs() {
+        degree[p.i as usize] += 1;
+        degree[p.j as usize] += 1;
+    }
+    assert!(degree.iter().all(|&d| d == 12), "{degree:?}");
+}
+
+#[test]
+fn pair_across_every_face_and_corner_is_found() {
+    // Two beads at opposite corners of a box of the smallest admissible size
+    // (two cells per axis): they touch through the corner image.
+    let cell = Cell::cubic(2.0 * 1.1 + 1e-9).expect("cube");
+    let l = cell.lengths().x;
+    let d = 0.9 / (3f64.sqrt() * l);
+    let s = vec![DVec3::ZERO, DVec3::splat(1.0 - d)];
+    let list = built(&cell, &s, 1.0, 0.1);
+    assert_eq!(
+        list.pairs(),
+        &[NeighborPair {
+            i: 0,
+            j: 1,
+            image: [-1, -1, -1]
+        }]
+    );
+    let r = cell.to_real(s[1] - s[0] + list.pairs()[0].image_shift());
+    assert!((r.length() - 0.9).abs() < 1e-12);
+}
+
+#[test]
+fn beads_on_every_cell_face_match_brute_force() {
+    // Positions on the lattice k/m of cell faces, in an elongated box.
+    let cell = Cell::new(DVec3::new(2.21, 7.7, 33.0)).expect("box");
+    let dims = (cell.lengths() / 1.1).floor();
+    let mut s = Vec::new();
+    for x in 0..dims.x as u32 {
+        for y in 0..dims.y as u32 {
+            for z in 0..dims.z as u32 {
+                s.push(DVec3::new(x.into(), y.into(), z.into()) / dims);
+            }
+        }
+    }
+    let list = built(&cell, &s, 1.0, 0.1);
+    assert_eq!(list.pairs(), brute_force(&cell, &s, 1.1).as_slice());
+}
+
+#[test]
+fn dilute_large_box_matches_brute_force() {
+    // Far more cells fit than beads: the grid is coarsened, still exact.
+    let cell = Cell::new(DVec3::new(300.0, 40.0, 2.3)).expect("box");
+    let s = random_positions(&cell, 300, 1.1, 11);
+    let mut s_close = s.clone();
+    // Add close partners so the list is not empty.
+    for &sk in &s[..100] {
+        s_close.push(Cell::wrap(sk + cell.to_frac(DVec3::new(0.7, 0.3, 0.2))));
+    }
+    let list = built(&cell, &s_close, 1.0, 0.1);
+    let reference = brute_force(&cell, &s_close, 1.1);
+    assert!(reference.len() >= 100);
+    assert_eq!(list.pairs(), reference.as_slice());
+}

@@ -1,0 +1,51 @@
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// What can go wrong while preparing a packing.
+#[derive(Debug, Error)]
+pub enum PrepError {
+    /// A parameter of a procedure or step is invalid.
+    #[error(transparent)]
+    Param(#[from] isopack_core::ParamError),
+    /// The event-driven stage failed.
+    #[error("event-driven stage `{step}`: {source}")]
+    Ed {
+        /// Step name.
+        step: String,
+        /// The engine's error.
+        source: isopack_ed::EdError,
+    },
+    /// The molecular-dynamics stage failed.
+    #[error("MD stage `{step}`: {source}")]
+    Md {
+        /// Step name.
+        step: String,
+        /// The engine's error.
+        source: isopack_md::MdError,
+    },
+    /// A cache file could not be read or written.
+    #[error("cache file {path}: {source}")]
+    Cache {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        source: isopack_io::IoError,
+    },
+    /// A step record could not be encoded.
+    #[error("step record: {0}")]
+    Record(#[from] serde_json::Error),
+    /// A step needs an input packing but is first in its procedure, or the
+    /// reverse.
+    #[error("procedure `{procedure}`: step {index} `{step}` {problem}")]
+    Malformed {
+        /// Procedure name.
+        procedure: String,
+        /// Step index.
+        index: usize,
+        /// Step name.
+        step: String,
+        /// What is wrong.
+        problem: &'static str,
+    },
+}

@@ -1,0 +1,271 @@
+use std::path::{Path, PathBuf};
+
+use isopack_core::{fcc_edge_cells, Beads, Material, Packing, ParamError};
+use isopack_ed::{HardSpheres, MeltParams, Thermal};
+use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
+use isopack_md::{CellControl, Equilibrium, Md, MdParams, Observation, RunOutcome, StressControl};
+use serde::{Deserialize, Serialize};
+
+use crate::{step_key, PrepError, Procedure, Step};
+
+/// Runs procedures and keeps every finished step's packing in `cache_dir`.
+#[derive(Debug, Clone)]
+pub struct Pipeline {
+    cache_dir: PathBuf,
+}
+
+/// Progress of a pipeline, for progress bars and logs.
+#[derive(Debug)]
+pub enum Event<'a> {
+    /// Step `index` starts; `cached` when its result is read from the cache.
+    StepStarted {
+        /// Index in the procedure.
+        index: usize,
+        /// Step name.
+        name: &'static str,
+        /// True when the result is already in the cache.
+        cached: bool,
+    },
+    /// A periodic observation of an MD stage.
+    Md(&'a Observation),
+    /// Step `index` has finished and its result is stored.
+    StepFinished {
+        /// Index in the procedure.
+        index: usize,
+        /// How it ended.
+        record: &'a StepRecord,
+    },
+}
+
+/// How one step ended; stored in the snapshot's provenance so that a cached
+/// result keeps its report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum StepOutcome {
+    /// The gas: collisions per bead the melting took, final √n·ψ.
+    Gas {
+        /// Collisions per bead until melted.
+        collisions_per_bead: f64,
+        /// √n times the FCC order parameter at the end (gas: order 1).
+        order_parameter: f64,
+    },
+    /// An MD stage.
+    Md {
+        /// True when the paper's equilibrium criteria were met (false: time
+        /// limit).
+        equilibrium: bool,
+        /// Simulated time, in τ.
+        duration: f64,
+        /// Steps taken.
+        steps: u64,
+        /// Largest net force on a bead at the end, in a²P.
+        max_force: f64,
+        /// Largest relative stress error at the end.
+        stress_error: f64,
+        /// Kinetic energy per bead at the end, in Pa³.
+        kinetic_energy_per_bead: f64,
+    },
+}
+
+/// A finished step: what ran, with which seed, under which key, and how it
+/// ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepRecord {
+    /// The step's parameters.
+    pub step: Step,
+    /// Cache key (hex) of the step's output.
+    pub key: String,
+    /// How it ended.
+    pub outcome: StepOutcome,
+}
+
+impl Pipeline {
+    /// A pipeline caching into `cache_dir` (created on first write).
+    pub fn new(cache_dir: impl Into<PathBuf>) -> Self {
+        Pipeline {
+            cache_dir: cache_dir.into(),
+        }
+    }
+
+    /// The cache directory.
+    pub fn cache_dir(&self) -> &Path {
+        &self.cache_dir
+    }
+
+    /// Runs `procedure` for the sample with `seed`, reusing every step already
+    /// in the cache, and returns the final packing with one record per step.
+    pub fn run(
+        &self,
+        procedure: &Procedure,
+        seed: u64,
+        events: &mut dyn FnMut(Event<'_>),
+    ) -> Result<(Packing, Vec<StepRecord>), PrepError> {
+        std::fs::create_dir_all(&self.cache_dir).map_err(|source| {
+            let path = self.cache_dir.clone();
+            cache_error(&path, isopack_io::IoError::File { op: "create directory", path: path.clone(), source })
+        })?;
+        let mut parent: Option<u64> = None;
+        let mut packing: Option<Packing> = None;
+        let mut records = Vec::with_capacity(procedure.steps.len());
+        for (index, step) in procedure.steps.iter().enumerate() {
+            check_shape(procedure, index, step, packing.is_some())?;
+            let key = step_key(parent, seed, step)?;
+            let path = self.cache_dir.join(format!("{}-{key:016x}.snap", step.name()));
+            let cached = path.exists();
+            events(Event::StepStarted {
+                index,
+                name: step.name(),
+                cached,
+            });
+            let (out, record) = if cached {
+                read_cached(&path)?
+            } else {
+                let (out, outcome) = run_step(step, seed, packing.take(), events)?;
+                let record = StepRecord {
+                    step: step.clone(),
+                    key: format!("{key:016x}"),
+                    outcome,
+                };
+                let mut provenance = Provenance::new(&procedure.name, step.name(), seed, &record)
+                    .map_err(|source| {
+                        cache_error(&path, isopack_io::IoError::Snapshot { path: path.clone(), source })
+                    })?;
+                provenance.parent = parent.map(|p| format!("{p:016x}"));
+                let snapshot = Snapshot {
+                    packing: out,
+                    provenance,
+                };
+                write_snapshot(&path, &snapshot).map_err(|e| cache_error(&path, e))?;
+                (snapshot.packing, record)
+            };
+            events(Event::StepFinished {
+                index,
+                record: &record,
+            });
+            records.push(record);
+            packing = Some(out);
+            parent = Some(key);
+        }
+        let packing = packing.ok_or(PrepError::Malformed {
+            procedure: procedure.name.clone(),
+            index: 0,
+            step: String::new(),
+            problem: "procedure has no step",
+        })?;
+        Ok((packing, records))
+    }
+}
+
+fn check_shape(procedure: &Procedure, index: usize, step: &Step, has_input: bool) -> Result<(), PrepError> {
+    let problem = match (step.needs_input(), has_input) {
+        (true, false) => "needs an input packing but comes first",
+        (false, true) => "starts from scratch but is not first",
+        _ => return Ok(()),
+    };
+    Err(PrepError::Malformed {
+        procedure: procedure.name.clone(),
+        index,
+        step: step.name().to_string(),
+        problem,
+    })
+}
+
+fn cache_error(path: &Path, source: isopack_io::IoError) -> PrepError {
+    PrepError::Cache {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn read_cached(path: &Path) -> Result<(Packing, StepRecord), PrepError> {
+    let snapshot = read_snapshot(path).map_err(|e| cache_error(path, e))?;
+    let record: StepRecord = serde_json::from_str(&snapshot.provenance.parameters)?;
+    Ok((snapshot.packing, record))
+}
+
+fn run_step(
+    step: &Step,
+    seed: u64,
+    input: Option<Packing>,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Result<(Packing, StepOutcome), PrepError> {
+    match (step, input) {
+        (Step::Gas { n, phi, material }, None) => melt(*n, *phi, *material, seed),
+        (
+            Step::Compress {
+                material,
+                max_inertia_number,
+                max_time,
+            },
+            Some(input),
+        ) => compress(input, *material, *max_inertia_number, *max_time, events),
+        // check_shape has ruled the other combinations out.
+        _ => unreachable!("step shape checked before running"),
+    }
+}
+
+/// FCC → event-driven melting → velocities zeroed (Sec. III B 2).
+fn melt(n: usize, phi: f64, material: Material, seed: u64) -> Result<(Packing, StepOutcome), PrepError> {
+    let ed_error = |source| PrepError::Ed {
+        step: "gas".into(),
+        source,
+    };
+    let k = fcc_edge_cells(n).ok_or(ParamError {
+        field: "n",
+        value: n as f64,
+        reason: "the FCC start needs n = 4k³",
+    })?;
+    // Hard spheres have no energy scale: kT = 1 only sets the time unit.
+    let thermal = Thermal {
+        temperature: 1.0,
+        seed,
+    };
+    let mut gas = HardSpheres::fcc(k, phi, thermal).map_err(ed_error)?;
+    let report = gas.melt(&MeltParams::default()).map_err(ed_error)?;
+    let state = gas.state().rescaled_to_unit_diameter().map_err(ed_error)?;
+    let packing = Packing {
+        cell: state.cell,
+        diameter: 1.0,
+        beads: Beads::at_rest(state.positions),
+        contacts: Vec::new(),
+        material,
+    };
+    let outcome = StepOutcome::Gas {
+        collisions_per_bead: report.run.collisions_per_bead,
+        order_parameter: report.order_history.last().copied().unwrap_or(f64::NAN),
+    };
+    Ok((packing, outcome))
+}
+
+/// Stress-controlled MD at P = 1 from rest until equilibrium or `max_time`.
+fn compress(
+    input: Packing,
+    material: Material,
+    max_inertia_number: Option<f64>,
+    max_time: f64,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Result<(Packing, StepOutcome), PrepError> {
+    let md_error = |source| PrepError::Md {
+        step: "compress".into(),
+        source,
+    };
+    let mut params = MdParams::new(material);
+    params.cell = CellControl::Stress(StressControl {
+        max_inertia_number,
+        ..StressControl::isotropic(1.0)
+    });
+    let mut md = Md::new(input, params).map_err(md_error)?;
+    md.zero_velocities();
+    let report = md
+        .run(&Equilibrium::paper(), max_time, &mut |obs| events(Event::Md(obs)))
+        .map_err(md_error)?;
+    let state = report.last.state;
+    let outcome = StepOutcome::Md {
+        equilibrium: report.outcome == RunOutcome::Equilibrium,
+        duration: report.duration,
+        steps: report.steps,
+        max_force: state.max_force,
+        stress_error: state.stress_error,
+        kinetic_energy_per_bead: state.kinetic_energy_per_bead,
+    };
+    Ok((md.packing(), outcome))
+}

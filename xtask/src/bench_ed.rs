@@ -1,0 +1,65 @@
+//! `cargo xtask bench ed`: collisions per CPU-second of the event-driven
+//! engine at constant volume, n = 4000, Φ = 0.45 (melted from FCC) and
+//! Φ = 0.60 (from FCC), one thread.
+//!
+//! CPU time is the calling thread's on-CPU time from
+//! `/proc/thread-self/schedstat` (nanoseconds, Linux), so other processes on
+//! the machine do not count; wall time is printed beside it.
+
+use std::time::Instant;
+
+use anyhow::Context;
+use isopack_ed::{HardSpheres, MeltParams, Thermal};
+
+const SEED: u64 = 2007;
+/// Collisions per bead run before timing, after melting or from the crystal.
+const EQUILIBRATION: f64 = 20.0;
+/// Collisions per bead timed (10⁶ collisions for n = 4000).
+const TIMED: f64 = 500.0;
+/// Timed repetitions; the fastest is reported.
+const REPEATS: usize = 3;
+
+/// Runs the benchmark and prints one JSON object per line.
+pub fn run() -> anyhow::Result<()> {
+    for phi in [0.45, 0.60] {
+        let thermal = Thermal {
+            temperature: 1.0,
+            seed: SEED,
+        };
+        let mut hs = HardSpheres::fcc(10, phi, thermal)?;
+        if phi < 0.5 {
+            hs.melt(&MeltParams::default())?;
+        }
+        hs.run_collisions_per_bead(EQUILIBRATION)?;
+        let mut best: Option<(f64, f64, u64)> = None;
+        for _ in 0..REPEATS {
+            let (cpu0, wall0) = (thread_cpu_seconds()?, Instant::now());
+            let report = hs.run_collisions_per_bead(TIMED)?;
+            let cpu = thread_cpu_seconds()? - cpu0;
+            let wall = wall0.elapsed().as_secs_f64();
+            if best.is_none_or(|(c, _, _)| cpu < c) {
+                best = Some((cpu, wall, report.collisions));
+            }
+        }
+        let (cpu, wall, collisions) = best.context("no repetition ran")?;
+        println!(
+            "{{\"collisions\":{collisions},\"collisions_per_s\":{:.4e},\"cpu_s\":{cpu:.4},\"n\":{},\"name\":\"ed.collisions\",\"phi\":{phi},\"seed\":{SEED},\"wall_s\":{wall:.4}}}",
+            collisions as f64 / cpu,
+            hs.len(),
+        );
+    }
+    Ok(())
+}
+
+/// On-CPU time of the calling thread, in seconds.
+fn thread_cpu_seconds() -> anyhow::Result<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat")
+        .context("reading /proc/thread-self/schedstat (Linux only)")?;
+    let ns: u64 = text
+        .split_whitespace()
+        .next()
+        .context("empty schedstat")?
+        .parse()
+        .context("parsing schedstat")?;
+    Ok(ns as f64 * 1e-9)
+}

@@ -1,0 +1,79 @@
+//! `cargo xtask bench md`: time per particle-step of the stress-controlled
+//! MD engine on a dense frictional packing, n = 4000 (κ = 39000, µ = 0.3,
+//! ζ = 0.98, P = 1), on 1 and 2 threads.
+//!
+//! The packing is a random loose start (Φ = 0.3) compressed for 20 τ
+//! (Φ ≈ 0.6, about 5 contacts per bead), built once. Each timing runs
+//! `STEPS` steps after `WARMUP` steps, `REPEATS` times; the fastest wall
+//! time is reported as `ns_per_particle_step`, with the CPU time of all the
+//! process's threads over the same run (from `/proc/self/task/*/schedstat`,
+//! Linux) beside it, since the machine is shared.
+
+use std::time::Instant;
+
+use anyhow::Context;
+use isopack_core::{Friction, Material};
+use isopack_md::{compressed_random_packing, Md, MdParams};
+
+const N: usize = 4000;
+const SEED: u64 = 1;
+const COMPRESSION_TIME: f64 = 20.0;
+const WARMUP: usize = 200;
+const STEPS: usize = 2000;
+const REPEATS: usize = 3;
+
+/// Runs the benchmark and prints one JSON object per line.
+pub fn run() -> anyhow::Result<()> {
+    let material = Material::from_kappa(39000.0, 0.3, Friction::Coulomb(0.3), 0.98)?;
+    let packing = compressed_random_packing(N, SEED, material, COMPRESSION_TIME)?;
+    let phi = packing.solid_fraction();
+    let z = 2.0 * packing.contacts.len() as f64 / N as f64;
+    for threads in [1, 2] {
+        let mut params = MdParams::new(material);
+        params.threads = threads;
+        let mut md = Md::new(packing.clone(), params)?;
+        for _ in 0..WARMUP {
+            md.step()?;
+        }
+        let mut best: Option<(f64, f64)> = None;
+        for _ in 0..REPEATS {
+            let (cpu0, wall0) = (process_cpu_seconds()?, Instant::now());
+            for _ in 0..STEPS {
+                md.step()?;
+            }
+            let wall = wall0.elapsed().as_secs_f64();
+            let cpu = process_cpu_seconds()? - cpu0;
+            if best.is_none_or(|(w, _)| wall < w) {
+                best = Some((wall, cpu));
+            }
+        }
+        let (wall, cpu) = best.context("no repetition ran")?;
+        let per = 1e9 / (STEPS * N) as f64;
+        println!(
+            "{{\"contacts_per_bead\":{z:.3},\"cpu_ns_per_particle_step\":{:.1},\"dt\":{:.4e},\"n\":{N},\"name\":\"md.step\",\"ns_per_particle_step\":{:.1},\"phi\":{phi:.4},\"seed\":{SEED},\"steps\":{STEPS},\"threads\":{threads}}}",
+            cpu * per,
+            md.dt(),
+            wall * per,
+        );
+    }
+    Ok(())
+}
+
+/// On-CPU time of all threads of this process, in seconds.
+fn process_cpu_seconds() -> anyhow::Result<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").context("reading /proc/self/task (Linux only)")? {
+        let path = task?.path().join("schedstat");
+        // A thread may end between the listing and the read.
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        ns += text
+            .split_whitespace()
+            .next()
+            .context("empty schedstat")?
+            .parse::<u64>()
+            .context("parsing schedstat")?;
+    }
+    Ok(ns as f64 * 1e-9)
+}
