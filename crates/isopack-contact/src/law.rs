@@ -196,9 +196,9 @@ impl HertzMindlin {
         match self.friction {
             Friction::Coulomb(mu) => {
                 let limit = mu * elastic_normal;
-                let mag = t.length();
-                if mag > limit {
-                    (t * (limit / mag), true)
+                let mag2 = t.length_squared();
+                if mag2 > limit * limit {
+                    (t * (limit / mag2.sqrt()), true)
                 } else {
                     (t, false)
                 }
@@ -224,8 +224,8 @@ fn repulsive_part(total: f64) -> f64 {
 /// then a rotation by `pivot` about `n_new` (pivoting, B5). Rotations keep
 /// ‖t‖; the round-off normal component is removed and the magnitude restored.
 fn transport(t: DVec3, n_old: DVec3, n_new: DVec3, pivot: f64) -> DVec3 {
-    let mag = t.length();
-    if mag == 0.0 {
+    let mag2 = t.length_squared();
+    if mag2 == 0.0 {
         return t;
     }
     let axis = n_old.cross(n_new);
@@ -237,14 +237,29 @@ fn transport(t: DVec3, n_old: DVec3, n_new: DVec3, pivot: f64) -> DVec3 {
     } else {
         t
     };
-    let (sin, cos) = pivot.sin_cos();
-    let pivoted =
-        rolled * cos + n_new.cross(rolled) * sin + n_new * (n_new.dot(rolled) * (1.0 - cos));
-    let tangent = pivoted - pivoted.dot(n_new) * n_new;
-    let len = tangent.length();
-    if len == 0.0 {
+    let rolled = rolled - rolled.dot(n_new) * n_new;
+    // Rodrigues about n_new for a vector already orthogonal to it.
+    let (sin, cos) = small_angle_sin_cos(pivot);
+    let pivoted = rolled * cos + n_new.cross(rolled) * sin;
+    let len2 = pivoted.length_squared();
+    if len2 == 0.0 {
         DVec3::ZERO
     } else {
-        tangent * (mag / len)
+        pivoted * (mag2 / len2).sqrt()
+    }
+}
+
+/// sin and cos of a pivot angle. Per-step pivots are tiny; below 1e-3 rad
+/// the series to x⁵ and x⁴ is exact in f64 (next terms < 1e-21 relative)
+/// and much cheaper than the library call.
+fn small_angle_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() < 1e-3 {
+        let x2 = x * x;
+        (
+            x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)),
+            1.0 - x2 / 2.0 * (1.0 - x2 / 12.0),
+        )
+    } else {
+        x.sin_cos()
     }
 }

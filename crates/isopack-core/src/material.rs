@@ -84,6 +84,9 @@ impl GlassSi {
 ///
 /// The stiffness level is κ = (Ẽ/P)^{2/3} (eq. 21) with Ẽ = E/(1 − ν²), so in
 /// reduced units Ẽ = κ^{3/2}. A typical contact deflection is h/a ~ 1/κ.
+/// Deserialisation does not validate (postcard would lose the field name);
+/// `isopack-io` re-checks every decoded material through
+/// [`Material::from_kappa`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Material {
     kappa: f64,
@@ -91,6 +94,10 @@ pub struct Material {
     friction: Friction,
     zeta: f64,
 }
+
+/// Bounds on κ: outside them Ẽ = κ^{3/2} under- or overflows f64 long
+/// before any physical material (glass at 1 Pa has κ ≈ 1.8e7).
+const KAPPA_RANGE: (f64, f64) = (1e-100, 1e100);
 
 impl Material {
     /// Builds a material from κ directly (reduced units). `zeta` is the
@@ -102,6 +109,13 @@ impl Material {
         zeta: f64,
     ) -> Result<Self, ParamError> {
         ParamError::positive("kappa", kappa)?;
+        if !(KAPPA_RANGE.0..=KAPPA_RANGE.1).contains(&kappa) {
+            return Err(ParamError {
+                field: "kappa",
+                value: kappa,
+                reason: "must lie in [1e-100, 1e100] so that Ẽ = κ^{3/2} is a normal f64",
+            });
+        }
         if !(poisson > -1.0 && poisson < 0.5) {
             return Err(ParamError {
                 field: "nu",

@@ -140,14 +140,18 @@ proptest! {
         prop_assert_eq!(history.normal, k.normal);
     }
 
-    /// With slip too, T stays tangent (the slip's normal part is ignored).
+    /// With slip too, T stays tangent (the slip's normal part is ignored),
+    /// up to the round-off of the sum T_old + K_T du_T before the Coulomb
+    /// projection (which only shortens T).
     #[test]
     fn slip_increment_stays_tangent(c in case(2.0, 1.0)) {
         let law = law(Friction::Coulomb(MU));
         let mut history = c.history;
         let f = law.update(&c.kinematics, &mut history);
-        let n = c.kinematics.normal;
-        prop_assert!(f.tangential.dot(n).abs() <= 1e-14 * f.tangential.length().max(1e-300));
+        let k = &c.kinematics;
+        let round_off = 8.0 * f64::EPSILON
+            * (c.history.tangential.length() + law.tangential_stiffness(k.overlap) * k.slip.length());
+        prop_assert!(f.tangential.dot(k.normal).abs() <= round_off);
     }
 }
 

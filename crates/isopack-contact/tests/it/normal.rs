@@ -180,6 +180,10 @@ fn attractive_total_normal_force_is_clamped_at_zero() {
     assert_eq!(history.overlap, h, "the contact stays open while clamped");
 }
 
+/// Regression: the first version clamped the total normal force with
+/// `f64::max(total, 0.0)` (and K_N with `h.max(0.0)`), which return 0 for a
+/// NaN: a NaN deflection or rate gave a silent zero force instead of a NaN
+/// the MD engine's finiteness check would report.
 #[test]
 fn nan_inputs_are_not_hidden_by_the_clamp() {
     let law = HertzMindlin::new(&material(Friction::Coulomb(0.3), 0.98));

@@ -78,7 +78,8 @@ proptest! {
     #[test]
     fn rolling_then_pivoting_rotates_t_exactly(
         n_old in unit_vector(), hint in unit_vector(), tilt in 0.0..0.1f64,
-        psi in -0.1..0.1f64, t_dir in unit_vector(), t_mag in 1e-6..1e-1f64,
+        psi in prop_oneof![-0.1..0.1f64, -2e-3..2e-3f64], t_dir in unit_vector(),
+        t_mag in 1e-6..1e-1f64,
     ) {
         let h = 1e-3;
         let n_new = tilted(n_old, hint, tilt);
