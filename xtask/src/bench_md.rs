@@ -2,8 +2,9 @@
 //! MD engine on a dense frictional packing, n = 4000 (κ = 39000, µ = 0.3,
 //! ζ = 0.98, P = 1), on 1 and 2 threads.
 //!
-//! The packing is a random loose start (Φ = 0.3) compressed for 20 τ
-//! (Φ ≈ 0.6, about 5 contacts per bead), built once. Each timing runs
+//! The packing is `isopack_md::dense_frictional_workload` (a random loose
+//! start compressed without friction for 20 τ, Φ ≈ 0.63), built once; the
+//! timed runs use µ = 0.3. Each timing runs
 //! `STEPS` steps after `WARMUP` steps, `REPEATS` times; the fastest wall
 //! time is reported as `ns_per_particle_step`, with the CPU time of all the
 //! process's threads over the same run (from `/proc/self/task/*/schedstat`,
@@ -12,20 +13,18 @@
 use std::time::Instant;
 
 use anyhow::Context;
-use isopack_core::{Friction, Material};
-use isopack_md::{compressed_random_packing, Md, MdParams};
+use isopack_md::{dense_frictional_workload, Md, MdParams};
 
 const N: usize = 4000;
 const SEED: u64 = 1;
-const COMPRESSION_TIME: f64 = 20.0;
 const WARMUP: usize = 200;
 const STEPS: usize = 2000;
 const REPEATS: usize = 3;
 
 /// Runs the benchmark and prints one JSON object per line.
 pub fn run() -> anyhow::Result<()> {
-    let material = Material::from_kappa(39000.0, 0.3, Friction::Coulomb(0.3), 0.98)?;
-    let packing = compressed_random_packing(N, SEED, material, COMPRESSION_TIME)?;
+    let packing = dense_frictional_workload(N, SEED)?;
+    let material = packing.material;
     let phi = packing.solid_fraction();
     let z = 2.0 * packing.contacts.len() as f64 / N as f64;
     for threads in [1, 2] {
@@ -62,7 +61,9 @@ pub fn run() -> anyhow::Result<()> {
 /// On-CPU time of all threads of this process, in seconds.
 fn process_cpu_seconds() -> anyhow::Result<f64> {
     let mut ns = 0u64;
-    for task in std::fs::read_dir("/proc/self/task").context("reading /proc/self/task (Linux only)")? {
+    for task in
+        std::fs::read_dir("/proc/self/task").context("reading /proc/self/task (Linux only)")?
+    {
         let path = task?.path().join("schedstat");
         // A thread may end between the listing and the read.
         let Ok(text) = std::fs::read_to_string(&path) else {

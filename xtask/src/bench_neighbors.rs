@@ -2,9 +2,10 @@
 //! validity check, n = 4000 uniformly random beads (seeded SplitMix64) in a
 //! cube at Φ = 0.45 and Φ = 0.64, cutoff 1, skin 0.1, one thread.
 //!
-//! Each figure is the fastest of many repetitions (one build is shorter than
-//! a scheduler time slice, so the minimum is the run nobody interrupted on
-//! this shared machine); the median is printed beside it.
+//! `us` is the mean on-CPU time of the calling thread per operation over
+//! many repetitions (`/proc/thread-self/schedstat`, Linux), so time the
+//! scheduler gives to other processes on this shared machine does not
+//! count; `wall_us_min` is the fastest single wall-clock repetition.
 
 use std::time::Instant;
 
@@ -15,8 +16,10 @@ use isopack_neighbors::VerletList;
 const N: usize = 4000;
 const SEED: u64 = 2007;
 const SKIN: f64 = 0.1;
-/// Timed repetitions of each operation.
-const REPEATS: usize = 400;
+/// Timed repetitions of a build and of a validity check: each batch lasts
+/// well over a scheduler tick, at which the on-CPU clock advances.
+const BUILD_REPEATS: usize = 400;
+const CHECK_REPEATS: usize = 40_000;
 
 /// Runs the benchmark and prints one JSON object per line.
 pub fn run() -> anyhow::Result<()> {
@@ -25,34 +28,60 @@ pub fn run() -> anyhow::Result<()> {
         let s = uniform_positions(N, SEED);
         let mut list = VerletList::new(1.0, SKIN)?;
         list.build(&cell, &s)?;
-        let (best, median) = time_us(|| list.build(&cell, &s).context("build"))?;
-        print_line("neighbors.build", phi, best, median, list.pairs().len());
+        let timing = time_us(BUILD_REPEATS, || list.build(&cell, &s).context("build"))?;
+        print_line(
+            "neighbors.build",
+            phi,
+            BUILD_REPEATS,
+            timing,
+            list.pairs().len(),
+        );
         let moved: Vec<DVec3> = s.iter().map(|&si| si + DVec3::splat(1e-4)).collect();
-        let (best, median) = time_us(|| {
+        let timing = time_us(CHECK_REPEATS, || {
             std::hint::black_box(list.is_valid(&cell, &moved));
             Ok(())
         })?;
-        print_line("neighbors.is_valid", phi, best, median, list.pairs().len());
+        print_line(
+            "neighbors.is_valid",
+            phi,
+            CHECK_REPEATS,
+            timing,
+            list.pairs().len(),
+        );
     }
     Ok(())
 }
 
-fn print_line(name: &str, phi: f64, us: f64, median: f64, pairs: usize) {
+fn print_line(name: &str, phi: f64, repeats: usize, (cpu, wall_min): (f64, f64), pairs: usize) {
     println!(
-        "{{\"n\":{N},\"name\":\"{name}\",\"pairs\":{pairs},\"phi\":{phi},\"repeats\":{REPEATS},\"seed\":{SEED},\"skin\":{SKIN},\"us\":{us:.2},\"us_median\":{median:.2}}}"
+        "{{\"n\":{N},\"name\":\"{name}\",\"pairs\":{pairs},\"phi\":{phi},\"repeats\":{repeats},\"seed\":{SEED},\"skin\":{SKIN},\"us\":{cpu:.2},\"wall_us_min\":{wall_min:.2}}}"
     );
 }
 
-/// Fastest and median wall time of `op`, in microseconds.
-fn time_us(mut op: impl FnMut() -> anyhow::Result<()>) -> anyhow::Result<(f64, f64)> {
-    let mut times = Vec::with_capacity(REPEATS);
-    for _ in 0..REPEATS {
+/// Mean on-CPU time and fastest wall time of `op`, in microseconds.
+fn time_us(
+    repeats: usize,
+    mut op: impl FnMut() -> anyhow::Result<()>,
+) -> anyhow::Result<(f64, f64)> {
+    let mut wall_min = f64::INFINITY;
+    let cpu_start = thread_cpu_ns()?;
+    for _ in 0..repeats {
         let start = Instant::now();
         op()?;
-        times.push(start.elapsed().as_secs_f64() * 1e6);
+        wall_min = wall_min.min(start.elapsed().as_secs_f64() * 1e6);
     }
-    times.sort_by(f64::total_cmp);
-    Ok((times[0], times[REPEATS / 2]))
+    let cpu_us = (thread_cpu_ns()? - cpu_start) as f64 * 1e-3 / repeats as f64;
+    Ok((cpu_us, wall_min))
+}
+
+/// Nanoseconds the calling thread has spent on a CPU (first field of
+/// `/proc/thread-self/schedstat`).
+fn thread_cpu_ns() -> anyhow::Result<u64> {
+    let schedstat = std::fs::read_to_string("/proc/thread-self/schedstat")?;
+    let (on_cpu, _) = schedstat
+        .split_once(' ')
+        .context("unexpected /proc/thread-self/schedstat format")?;
+    Ok(on_cpu.parse()?)
 }
 
 /// `n` positions uniform in the unit cube from SplitMix64 (Steele et al.

@@ -100,7 +100,8 @@ impl Calendar {
             }
             if self.in_lists == 0 {
                 if !self.jump_to_overflow() {
-                    return (self.overflow != NONE).then(|| (self.overflow as usize, f64::INFINITY));
+                    return (self.overflow != NONE)
+                        .then_some((self.overflow as usize, f64::INFINITY));
                 }
                 continue;
             }
@@ -113,7 +114,7 @@ impl Calendar {
     }
 
     /// Schedules bead `bead`'s single event at `t`, replacing its previous one.
-    #[inline(never)]
+    #[inline]
     pub fn set(&mut self, bead: usize, t: f64) {
         self.remove(bead);
         self.insert(bead, t);
@@ -279,5 +280,60 @@ impl Calendar {
         }
         self.heap[at] = entry;
         self.slot[entry.1 as usize] = at as u32;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Calendar;
+    use proptest::prelude::*;
+
+    /// Earliest `(time, bead)` by brute force, ties by bead.
+    fn brute_first(times: &[f64]) -> (usize, f64) {
+        let mut best = (0, times[0]);
+        for (b, &t) in times.iter().enumerate() {
+            if t < best.1 {
+                best = (b, t);
+            }
+        }
+        best
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Processing events as the engine does (pop the first, reschedule
+        /// it and a random other bead later, sometimes at +∞ or far ahead)
+        /// gives the same order as a brute-force minimum.
+        #[test]
+        fn matches_brute_force(
+            n in 2usize..40,
+            steps in proptest::collection::vec((0.0..1.0f64, 0usize..1000, 0u8..10), 1..300),
+        ) {
+            let mut times: Vec<f64> = (0..n).map(|b| 0.1 * b as f64 / n as f64).collect();
+            let mut cal = Calendar::new(n);
+            cal.rebuild(&times, 0.0);
+            for (u, other, kind) in steps {
+                let (b, t) = cal.first().unwrap();
+                let expected = brute_first(&times);
+                if expected.1 == f64::INFINITY {
+                    // No finite event left: any bead at +∞ will do.
+                    prop_assert_eq!(t, f64::INFINITY);
+                    break;
+                }
+                prop_assert_eq!((b, t), expected);
+                let later = match kind {
+                    0 => f64::INFINITY,
+                    1 => t + 1e3 * u,
+                    _ => t + 0.05 * u,
+                };
+                times[b] = later;
+                cal.set(b, later);
+                let o = other % n;
+                let t_other = t + 0.2 * u;
+                times[o] = t_other;
+                cal.set(o, t_other);
+            }
+        }
     }
 }

@@ -16,16 +16,10 @@ use crate::predict::{collision_impulse, pair_collision_within, shell_exit_delay}
 use crate::velocities::{maxwell_boltzmann, Thermal};
 use crate::{EdError, EdState};
 
-#[allow(missing_docs)]
-pub static mut STATS: [u64; 4] = [0; 4];
 /// Partner value of a shell-exit event.
 const SHELL: u32 = u32::MAX;
 /// Shell radius δ in diameters: the neighbour reach is σ + 2δ = 1.5σ.
 const SHELL_FRACTION: f64 = 0.25;
-#[allow(missing_docs)]
-pub static mut SHELL_FRAC: f64 = 0.25;
-#[allow(missing_docs)]
-pub static mut VARIANT: u8 = 0;
 /// Smallest usable shell (in diameters) when the cell forces a thinner one.
 const MIN_SHELL_FRACTION: f64 = 0.02;
 /// Shells are made this much (relative to σ) thinner than the list reach
@@ -74,7 +68,7 @@ pub(crate) struct Limits {
 /// Elastic hard spheres of common diameter σ(t) = σ_ref + g (t − t_ref) in a
 /// periodic rectangular cell, advanced event by event (bead mass m = 1).
 ///
-/// Conserves momentum exactly and, at g = 0, kinetic energy up to round-off;
+/// Conserves momentum and, at g = 0, kinetic energy up to round-off;
 /// with g > 0 each collision adds `g·Δp` of kinetic energy (LS). Lengths are
 /// in the units of the cell, velocities in length per time unit.
 #[derive(Debug, Clone)]
@@ -320,13 +314,11 @@ impl HardSpheres {
             self.clock = t;
             let event = self.events[i];
             if event.partner == SHELL {
-                unsafe { STATS[0] += 1; }
                 self.recentre(i);
                 continue;
             }
             let j = event.partner as usize;
             if self.beads[j].collisions != event.partner_collisions {
-                unsafe { STATS[1] += 1; }
                 self.schedule(i);
                 continue;
             }
@@ -434,9 +426,8 @@ impl HardSpheres {
 
     /// Earliest event of bead `i` from now: its shell exit or a collision
     /// with a listed neighbour, whichever comes first.
-    #[inline(never)]
+    #[inline]
     fn predict(&self, i: usize) -> (f64, Event) {
-        unsafe { STATS[2] += 1; STATS[3] += self.neighbours.of(i).len() as u64; }
         let now = self.clock;
         let bi = self.beads[i];
         let ri = bi.r + bi.v * (now - bi.t);
@@ -492,7 +483,7 @@ fn build_lists(
     sigma: f64,
 ) -> Result<(f64, Neighbours), EdError> {
     let l = pbox.lengths().min_element();
-    let shell = (unsafe { SHELL_FRAC } * sigma).min(0.5 * (l / 3.0 - sigma) * (1.0 - 1e-9));
+    let shell = (SHELL_FRACTION * sigma).min(0.5 * (l / 3.0 - sigma) * (1.0 - 1e-9));
     if shell < MIN_SHELL_FRACTION * sigma {
         let axis = pbox.lengths().min_position();
         return Err(EdError::CellTooSmall {

@@ -1,4 +1,3 @@
-#![allow(unsafe_code)]
 //! Event-driven dynamics of elastic hard spheres (issue 7).
 //!
 //! What it does: advances n equal hard spheres in a periodic rectangular
@@ -19,7 +18,9 @@
 //! stage (a = 1).
 //!
 //! How: delayed per-bead states (each bead carries its own time), one
-//! scheduled event per bead in an indexed calendar, neighbour lists around
+//! scheduled event per bead in Paul's bucketed calendar (a heap for the
+//! current bucket, unsorted lists for the near window, an overflow list),
+//! invalidation by per-bead collision counters, neighbour lists around
 //! per-bead shell centres (reach 1.5σ) rebuilt only when a bead leaves its
 //! shell, so no cell-crossing events (Smallenburg, Eur. Phys. J. E 45 (2022)
 //! 22). Prediction is overlap-safe: a touching or slightly overlapping pair
@@ -42,7 +43,7 @@ mod predict;
 mod state;
 mod velocities;
 
-pub use engine::{HardSpheres, STATS, SHELL_FRAC, VARIANT};
+pub use engine::HardSpheres;
 pub use error::EdError;
 pub use measure::RunReport;
 pub use modes::{LsParams, LsReport, MeltParams, MeltReport, PhiInterval};

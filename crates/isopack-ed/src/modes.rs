@@ -19,7 +19,7 @@ pub struct MeltParams {
     pub check_every: f64,
     /// Gas level of `√n · ψ`, ψ the FCC order parameter: for a gas `n ψ_k²`
     /// is exponential with mean 1 for each k, so 3 is exceeded by one of the
-    /// seven k with probability about 7e−4.
+    /// seven k with probability 7e⁻⁹ ≈ 9e−4.
     pub gas_level: f64,
     /// Consecutive measurements below the gas level required.
     pub confirmations: u32,

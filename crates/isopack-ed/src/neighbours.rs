@@ -25,33 +25,41 @@ use crate::EdError;
 const CODE_BITS: u32 = 5;
 /// Code of the zero shift, (1 + 3 + 9) for s = (0, 0, 0).
 const NO_SHIFT: u32 = 13;
-/// End of a linked list in the grid.
-const NONE: u32 = u32::MAX;
 /// Initial list capacity per bead (about 17 neighbours at Φ = 0.64 with a
 /// 1.5σ reach); it doubles when a bead overflows.
-const INITIAL_STRIDE: usize = 32;
+const LIST_STRIDE: usize = 32;
+/// Initial capacity of a grid cell (about 4 centres on average).
+const CELL_STRIDE: usize = 16;
 
 /// Shell centres, their grid and the neighbour lists.
 #[derive(Debug, Clone)]
 pub struct Neighbours {
     reach_sq: f64,
-    shifts: [DVec3; 27],
+    /// The 27 image shifts by code, padded to 32 so a 5-bit code needs no
+    /// bounds check.
+    shifts: [DVec3; 32],
     centres: Vec<DVec3>,
-    stride: usize,
-    list: Vec<u32>,
-    len: Vec<u32>,
+    lists: Rows<u32>,
     grid: Grid,
 }
 
-/// Cells of edge ≥ reach, each a doubly linked list of beads by centre.
+/// Cells of edge ≥ reach, each holding its beads' centres contiguously (a
+/// scan reads memory in order instead of chasing links).
 #[derive(Debug, Clone)]
 struct Grid {
     dims: [usize; 3],
     per_length: DVec3,
-    head: Vec<u32>,
-    next: Vec<u32>,
-    prev: Vec<u32>,
+    cells: Rows<(DVec3, u32)>,
     cell_of: Vec<u32>,
+}
+
+/// Rows of equal capacity in one allocation, each with its length; the
+/// capacity doubles for all rows when one overflows (rare).
+#[derive(Debug, Clone)]
+struct Rows<T> {
+    stride: usize,
+    len: Vec<u32>,
+    data: Vec<T>,
 }
 
 impl Neighbours {
@@ -72,9 +80,7 @@ impl Neighbours {
         let mut grid = Grid {
             dims,
             per_length: DVec3::new(dims[0] as f64, dims[1] as f64, dims[2] as f64) / l,
-            head: vec![NONE; dims[0] * dims[1] * dims[2]],
-            next: vec![NONE; n],
-            prev: vec![NONE; n],
+            cells: Rows::new(dims[0] * dims[1] * dims[2], CELL_STRIDE),
             cell_of: vec![0; n],
         };
         for (i, &c) in centres.iter().enumerate() {
@@ -84,12 +90,14 @@ impl Neighbours {
             reach_sq: reach * reach,
             shifts: std::array::from_fn(|code| {
                 let s = |k: usize| ((code / k) % 3) as f64 - 1.0;
-                DVec3::new(s(1), s(3), s(9)) * l
+                if code < 27 {
+                    DVec3::new(s(1), s(3), s(9)) * l
+                } else {
+                    DVec3::ZERO
+                }
             }),
             centres: centres.to_vec(),
-            stride: INITIAL_STRIDE,
-            list: vec![0; n * INITIAL_STRIDE],
-            len: vec![0; n],
+            lists: Rows::new(n, LIST_STRIDE),
             grid,
         };
         for i in 0..n {
@@ -101,8 +109,7 @@ impl Neighbours {
     /// Neighbour entries of bead `i`; decode them with [`Neighbours::entry`].
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
-        let start = i * self.stride;
-        &self.list[start..start + self.len[i] as usize]
+        self.lists.row(i)
     }
 
     /// Bead index and the shift to add to `r_j − r_i` for one list entry.
@@ -121,11 +128,11 @@ impl Neighbours {
     /// rebuilds its list (and its entry in the lists of old and new
     /// neighbours).
     pub fn recentre(&mut self, pbox: &PeriodicBox, i: usize, centre: DVec3) {
-        for k in 0..self.len[i] as usize {
-            let j = (self.list[i * self.stride + k] >> CODE_BITS) as usize;
-            self.unlink_one(j, i as u32);
+        for k in 0..self.lists.row(i).len() {
+            let j = (self.lists.row(i)[k] >> CODE_BITS) as usize;
+            self.lists.remove_first(j, |&e| e >> CODE_BITS == i as u32);
         }
-        self.len[i] = 0;
+        self.lists.clear(i);
         self.grid.remove(i);
         self.centres[i] = centre;
         self.grid.insert(i, centre);
@@ -146,52 +153,19 @@ impl Neighbours {
                         (home[1] + dy) % dims[1],
                         (home[2] + dz) % dims[2],
                     ]);
-                    let mut j = self.grid.head[cell];
-                    while j != NONE {
-                        let ju = j as usize;
-                        let raw = self.centres[ju] - ci;
+                    for &(cj, j) in self.grid.cells.row(cell) {
+                        let raw = cj - ci;
                         let d = pbox.nearest_image(raw);
-                        if take(ju) && d.length_squared() < self.reach_sq {
+                        if d.length_squared() < self.reach_sq && take(j as usize) {
                             let code = image_code(d - raw, pbox.lengths());
-                            self.push(i, j << CODE_BITS | code);
-                            self.push(ju, (i as u32) << CODE_BITS | (2 * NO_SHIFT - code));
+                            self.lists.push(i, j << CODE_BITS | code);
+                            self.lists
+                                .push(j as usize, (i as u32) << CODE_BITS | (2 * NO_SHIFT - code));
                         }
-                        j = self.grid.next[ju];
                     }
                 }
             }
         }
-    }
-
-    fn push(&mut self, i: usize, entry: u32) {
-        if self.len[i] as usize == self.stride {
-            self.grow();
-        }
-        self.list[i * self.stride + self.len[i] as usize] = entry;
-        self.len[i] += 1;
-    }
-
-    fn unlink_one(&mut self, j: usize, i: u32) {
-        let start = j * self.stride;
-        let len = self.len[j] as usize;
-        let row = &mut self.list[start..start + len];
-        if let Some(k) = row.iter().position(|&x| x >> CODE_BITS == i) {
-            row[k] = row[len - 1];
-            self.len[j] -= 1;
-        }
-    }
-
-    /// Doubles the capacity of every list (rare: only on overflow).
-    fn grow(&mut self) {
-        let new_stride = 2 * self.stride;
-        let mut list = vec![0; self.len.len() * new_stride];
-        for (i, &len) in self.len.iter().enumerate() {
-            let len = len as usize;
-            list[i * new_stride..i * new_stride + len]
-                .copy_from_slice(&self.list[i * self.stride..i * self.stride + len]);
-        }
-        self.list = list;
-        self.stride = new_stride;
     }
 }
 
@@ -227,25 +201,63 @@ impl Grid {
 
     fn insert(&mut self, i: usize, c: DVec3) {
         let cell = self.index(self.coords(c));
-        let h = self.head[cell];
-        self.next[i] = h;
-        self.prev[i] = NONE;
-        if h != NONE {
-            self.prev[h as usize] = i as u32;
-        }
-        self.head[cell] = i as u32;
+        self.cells.push(cell, (c, i as u32));
         self.cell_of[i] = cell as u32;
     }
 
     fn remove(&mut self, i: usize) {
-        let (p, nx) = (self.prev[i], self.next[i]);
-        if p == NONE {
-            self.head[self.cell_of[i] as usize] = nx;
-        } else {
-            self.next[p as usize] = nx;
+        self.cells
+            .remove_first(self.cell_of[i] as usize, |&(_, b)| b == i as u32);
+    }
+}
+
+impl<T: Copy + Default> Rows<T> {
+    fn new(rows: usize, stride: usize) -> Self {
+        Rows {
+            stride,
+            len: vec![0; rows],
+            data: vec![T::default(); rows * stride],
         }
-        if nx != NONE {
-            self.prev[nx as usize] = p;
+    }
+
+    #[inline]
+    fn row(&self, r: usize) -> &[T] {
+        let start = r * self.stride;
+        &self.data[start..start + self.len[r] as usize]
+    }
+
+    fn push(&mut self, r: usize, x: T) {
+        if self.len[r] as usize == self.stride {
+            self.grow();
         }
+        self.data[r * self.stride + self.len[r] as usize] = x;
+        self.len[r] += 1;
+    }
+
+    /// Swap-removes the first element of row `r` matching `pred`, if any.
+    fn remove_first(&mut self, r: usize, pred: impl Fn(&T) -> bool) {
+        let start = r * self.stride;
+        let len = self.len[r] as usize;
+        let row = &mut self.data[start..start + len];
+        if let Some(k) = row.iter().position(pred) {
+            row[k] = row[len - 1];
+            self.len[r] -= 1;
+        }
+    }
+
+    fn clear(&mut self, r: usize) {
+        self.len[r] = 0;
+    }
+
+    fn grow(&mut self) {
+        let stride = 2 * self.stride;
+        let mut data = vec![T::default(); self.len.len() * stride];
+        for (r, &len) in self.len.iter().enumerate() {
+            let len = len as usize;
+            data[r * stride..r * stride + len]
+                .copy_from_slice(&self.data[r * self.stride..r * self.stride + len]);
+        }
+        self.data = data;
+        self.stride = stride;
     }
 }

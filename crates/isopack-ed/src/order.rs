@@ -15,8 +15,9 @@ const FCC_RECIPROCAL: [[f64; 3]; 7] = [
 
 /// FCC translational order parameter of fractional positions `s` in a cell
 /// holding `cells_per_edge` conventional unit cells along each axis:
-/// `max_k |(1/n) Σ_j exp(i k·r_j)|` over the seven vectors `k` of
-/// [`FCC_RECIPROCAL`], `k·r = 2π · cells_per_edge · (m·s)`.
+/// `max_k |(1/n) Σ_j exp(i k·r_j)|` over the seven shortest independent
+/// reciprocal vectors, Miller indices m ∈ {111} (four) and {200} (three),
+/// `k·r = 2π · cells_per_edge · (m·s)`.
 ///
 /// It is 1 for the perfect crystal (any origin) and of order `n^{-1/2}` in a
 /// gas: for uncorrelated positions `n |ρ_k|²` is exponentially distributed

@@ -20,19 +20,14 @@ pub fn pair_collision_delay(dr: DVec3, dv: DVec3, sigma: f64, growth: f64) -> Op
     pair_collision_within(dr, dv, sigma, growth, f64::INFINITY)
 }
 
-/// Longest delay a collision is looked for (time units): keeps the squares
-/// in [`pair_collision_within`] finite. Events later than this never happen
-/// in practice (a shell exit always comes first).
-const MAX_HORIZON: f64 = 1e100;
-
 /// [`pair_collision_delay`] if it is below `horizon`, else `None`.
 ///
-/// Written to run without data-dependent branches, square roots or divisions
-/// until the final select, because a neighbour loop over such pairs is
-/// otherwise bound by mispredicted branches and the square-root latency.
-/// With `q = √(b² − ac) − b > 0` (true whenever the pair meets), `τ = c/q <
-/// h` is tested as `c + h b < h √disc`: true if the left side is negative,
-/// else compared squared.
+/// Written to run without data-dependent branches until the final select:
+/// the conditions are combined with non-short-circuit `&`/`|`, and `τ <
+/// horizon` is tested as `c < horizon·q` (q > 0) so that the division is
+/// done only for a hit. A neighbour loop over such pairs is then bound by
+/// arithmetic, not by mispredicted branches (half the pairs recede, at
+/// random).
 #[inline]
 pub(crate) fn pair_collision_within(
     dr: DVec3,
@@ -41,21 +36,17 @@ pub(crate) fn pair_collision_within(
     growth: f64,
     horizon: f64,
 ) -> Option<f64> {
-    if unsafe { crate::engine::VARIANT } == 1 {
-        return pair_within_sqrt(dr, dv, sigma, growth, horizon);
-    }
-    let h = horizon.min(MAX_HORIZON);
     let b = dr.dot(dv) - sigma * growth;
     let a = dv.length_squared() - growth * growth;
     let c = dr.length_squared() - sigma * sigma;
     let disc = b * b - a * c;
+    // q > 0 whenever the pair meets (b < 0, or a < 0 with c > 0).
+    let q = disc.max(0.0).sqrt() - b;
     let approaching = b < 0.0;
     let meets = (approaching | (a < 0.0)) & (disc >= 0.0);
     let apart = c > 0.0;
-    let lhs = c + h * b;
-    let before_horizon = (lhs < 0.0) | (lhs * lhs < h * h * disc);
-    if apart & meets & before_horizon {
-        Some(c / (disc.sqrt() - b))
+    if apart & meets & (c < horizon * q) {
+        Some(c / q)
     } else if !apart & approaching {
         Some(0.0)
     } else {
@@ -112,30 +103,4 @@ pub fn shell_exit_delay(d: DVec3, v: DVec3, budget: f64, growth: f64) -> f64 {
 #[inline]
 pub fn collision_impulse(n: DVec3, dv: DVec3, growth: f64) -> f64 {
     (growth - dv.dot(n)).max(0.0)
-}
-
-#[inline]
-fn pair_within_sqrt(
-    dr: DVec3,
-    dv: DVec3,
-    sigma: f64,
-    growth: f64,
-    horizon: f64,
-) -> Option<f64> {
-    let b = dr.dot(dv) - sigma * growth;
-    let a = dv.length_squared() - growth * growth;
-    let c = dr.length_squared() - sigma * sigma;
-    let disc = b * b - a * c;
-    // q > 0 whenever the pair meets (b < 0, or a < 0 with c > 0).
-    let q = disc.max(0.0).sqrt() - b;
-    let approaching = b < 0.0;
-    let meets = (approaching | (a < 0.0)) & (disc >= 0.0);
-    let apart = c > 0.0;
-    if apart & meets & (c < horizon * q) {
-        Some(c / q)
-    } else if !apart & approaching {
-        Some(0.0)
-    } else {
-        None
-    }
 }

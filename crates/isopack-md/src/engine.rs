@@ -10,10 +10,10 @@ use rayon::{ThreadPool, ThreadPoolBuilder};
 use crate::contacts::ContactStore;
 use crate::equilibrium::{Equilibrium, EquilibriumState, Observation, RunOutcome, RunReport};
 use crate::forces::{evaluate_contacts, Accumulator, BeadView};
-use isopack_neighbors::VerletList;
 use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::{contact_virial, kinetic_tensor, touching, CellDynamics};
 use crate::MdError;
+use isopack_neighbors::VerletList;
 
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
 /// (2/5) m (a/2)² = m a²/10.
@@ -53,6 +53,8 @@ pub struct Md {
     /// Diagnostics scratch: elastic net force and moment per bead.
     scratch_force: Vec<DVec3>,
     scratch_torque: Vec<DVec3>,
+    /// Diagnostics scratch: does the bead touch anything.
+    scratch_touching: Vec<bool>,
 }
 
 impl Md {
@@ -117,6 +119,7 @@ impl Md {
             time: 0.0,
             scratch_force: vec![DVec3::ZERO; n],
             scratch_torque: vec![DVec3::ZERO; n],
+            scratch_touching: vec![false; n],
         };
         md.store.stash_records(&contacts, 1.0);
         md.relist()?;
@@ -223,7 +226,7 @@ impl Md {
         });
         let (max_force, max_moment) = self.unbalanced_loads();
         let tau = 1.0 / self.params.cell.reference_pressure().sqrt();
-        let kinetic_energy = self.kinetic_energy();
+        let kinetic_energy = self.equilibrium_kinetic_energy();
         Observation {
             step: self.step,
             time: self.time,
@@ -276,6 +279,24 @@ impl Md {
         let l = self.cell.lengths();
         let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
         let rotation: f64 = self.omega.iter().map(|w| w.length_squared()).sum();
+        0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
+    }
+
+    /// Kinetic energy the equilibrium criterion bounds: translation of every
+    /// bead, rotation of the beads that touch another. A rattler with no
+    /// contact spins forever (nothing in the model damps a free rotation:
+    /// no rolling resistance, no tangential viscosity) and its spin acts on
+    /// nothing, so it is left out; otherwise the paper's 1e-8 criterion
+    /// could never be met by a frictional packing whose rattlers left their
+    /// last contact spinning. Uses the touching flags of the last
+    /// `unbalanced_loads` call.
+    fn equilibrium_kinetic_energy(&self) -> f64 {
+        let l = self.cell.lengths();
+        let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
+        let rotation: f64 = (self.omega.iter().zip(&self.scratch_touching))
+            .filter(|(_, &touching)| touching)
+            .map(|(w, _)| w.length_squared())
+            .sum();
         0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
     }
 
@@ -548,6 +569,7 @@ impl Md {
     fn unbalanced_loads(&mut self) -> (f64, f64) {
         self.scratch_force.fill(DVec3::ZERO);
         self.scratch_torque.fill(DVec3::ZERO);
+        self.scratch_touching.fill(false);
         for ExternalForce { bead, force } in &self.params.external_forces {
             self.scratch_force[*bead as usize] += *force;
         }
@@ -562,6 +584,8 @@ impl Md {
             self.scratch_force[p.i as usize] -= on_j;
             self.scratch_torque[p.i as usize] += torque;
             self.scratch_torque[p.j as usize] += torque;
+            self.scratch_touching[p.i as usize] = true;
+            self.scratch_touching[p.j as usize] = true;
         }
         let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
         let max_force = (self.scratch_force.iter().zip(&self.mobility))
@@ -575,7 +599,11 @@ impl Md {
 
     /// Number of touching pairs (positive deflection).
     pub fn contact_count(&self) -> usize {
-        self.store.history.iter().filter(|h| h.overlap > 0.0).count()
+        self.store
+            .history
+            .iter()
+            .filter(|h| h.overlap > 0.0)
+            .count()
     }
 }
 
@@ -621,16 +649,26 @@ fn check_packing(packing: &Packing) -> Result<usize, MdError> {
         return Err(MdError::Packing(format!("{n} beads: need at least 2")));
     }
     let finite = |v: &[DVec3]| v.iter().position(|x| !x.is_finite());
-    for (name, column) in [("s", &beads.s), ("vel", &beads.vel), ("omega", &beads.omega)] {
+    for (name, column) in [
+        ("s", &beads.s),
+        ("vel", &beads.vel),
+        ("omega", &beads.omega),
+    ] {
         if let Some(b) = finite(column) {
-            return Err(MdError::Packing(format!("bead {b}: `{name}` is not finite")));
+            return Err(MdError::Packing(format!(
+                "bead {b}: `{name}` is not finite"
+            )));
         }
     }
     let sorted = packing
         .contacts
         .windows(2)
         .all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j));
-    if let Some(c) = packing.contacts.iter().find(|c| c.i >= c.j || c.j as usize >= n) {
+    if let Some(c) = packing
+        .contacts
+        .iter()
+        .find(|c| c.i >= c.j || c.j as usize >= n)
+    {
         return Err(MdError::Packing(format!(
             "contact ({}, {}) needs i < j < n = {n}",
             c.i, c.j

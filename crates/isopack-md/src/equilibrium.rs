@@ -17,8 +17,9 @@ pub struct Equilibrium {
     /// Largest accepted `|σ^el_αα − Σ_α|/Σ_α` over α (stress-controlled runs
     /// only), with σ^el the elastic contact part of eq. 8.
     pub stress_tolerance: f64,
-    /// Largest accepted kinetic energy per bead (translation, relative to the
-    /// affine motion, plus rotation), in Pa³.
+    /// Largest accepted kinetic energy per bead (translation relative to the
+    /// affine motion, plus the rotation of beads that touch another: a free
+    /// rattler's spin is undamped and acts on nothing), in Pa³.
     pub max_kinetic_energy_per_bead: f64,
     /// Interval between two checks, in τ; every check is also an
     /// [`Observation`].

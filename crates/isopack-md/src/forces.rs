@@ -35,6 +35,8 @@ pub(crate) struct Accumulator {
     pub virial: DVec3,
     /// Deepest contact seen: (i, j, h).
     pub deepest: (u32, u32, f64),
+    /// Scratch: the touching pairs of the last evaluation.
+    touches: Vec<Touch>,
 }
 
 impl Accumulator {
@@ -107,8 +109,24 @@ pub(crate) fn evaluate_contacts(
     }
 }
 
-/// The inner loop over one chunk. `FRICTION = false` skips slip, spin and
-/// torques (µ = 0).
+/// A touching pair found by the geometry pass, with its kinematics.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Touch {
+    /// Index of the pair in the chunk.
+    k: u32,
+    i: u32,
+    j: u32,
+    /// Half the centre distance: lever arm of T about each centre.
+    lever: f64,
+    branch: DVec3,
+    kinematics: ContactKinematics,
+}
+
+/// The loop over one chunk, in two passes: geometry of every listed pair
+/// (keeping the touching ones), then the contact law and the accumulation
+/// over the touching pairs only. Separating the passes lets the processor
+/// overlap the long, independent dependency chains of successive contacts.
+/// `FRICTION = false` skips slip, spin and torques (µ = 0).
 fn accumulate<const FRICTION: bool>(
     law: &HertzMindlin,
     view: &BeadView<'_>,
@@ -121,11 +139,51 @@ fn accumulate<const FRICTION: bool>(
         elastic_normal,
         total_normal,
     } = chunk;
+    find_touching::<FRICTION>(
+        view,
+        pairs,
+        history,
+        elastic_normal,
+        total_normal,
+        &mut acc.touches,
+    );
+    for t in &acc.touches {
+        let (k, i, j) = (t.k as usize, t.i as usize, t.j as usize);
+        let f = law.update(&t.kinematics, &mut history[k]);
+        elastic_normal[k] = f.elastic_normal;
+        total_normal[k] = f.normal;
+        let normal = t.kinematics.normal;
+        let on_j = normal * f.normal + f.tangential;
+        acc.force[j] += on_j;
+        acc.force[i] -= on_j;
+        if FRICTION {
+            // T acts at the contact point, d/2 from each centre.
+            let torque = -t.lever * normal.cross(f.tangential);
+            acc.torque[i] += torque;
+            acc.torque[j] += torque;
+        }
+        acc.virial += on_j * t.branch;
+        if t.kinematics.overlap > acc.deepest.2 {
+            acc.deepest = (t.i, t.j, t.kinematics.overlap);
+        }
+    }
+}
+
+/// Geometry pass: the touching pairs with their kinematics into `touches`;
+/// pairs that just separated lose their history.
+fn find_touching<const FRICTION: bool>(
+    view: &BeadView<'_>,
+    pairs: &[NeighborPair],
+    history: &mut [ContactHistory],
+    elastic_normal: &mut [f64],
+    total_normal: &mut [f64],
+    touches: &mut Vec<Touch>,
+) {
+    touches.clear();
     let l = view.lengths;
     for (k, p) in pairs.iter().enumerate() {
         let (i, j) = (p.i as usize, p.j as usize);
-        let image = DVec3::new(p.image[0] as f64, p.image[1] as f64, p.image[2] as f64);
-        let r = l * (view.s[j] - view.s[i] + image);
+        let r = l * (view.s[j] - view.s[i] + p.image_shift());
         let d2 = r.length_squared();
         if d2 >= 1.0 {
             if history[k].overlap > 0.0 {
@@ -137,7 +195,6 @@ fn accumulate<const FRICTION: bool>(
         }
         let d = d2.sqrt();
         let normal = r / d;
-        let overlap = 1.0 - d;
         // Velocity of i relative to j, affine part of the cell motion included.
         let dv = l * (view.sdot[i] - view.sdot[j]) - view.strain_rate * r;
         let (slip, pivot_angle) = if FRICTION {
@@ -149,28 +206,19 @@ fn accumulate<const FRICTION: bool>(
         } else {
             (DVec3::ZERO, 0.0)
         };
-        let kinematics = ContactKinematics {
-            normal,
-            overlap,
-            overlap_rate: dv.dot(normal),
-            slip,
-            pivot_angle,
-        };
-        let f = law.update(&kinematics, &mut history[k]);
-        elastic_normal[k] = f.elastic_normal;
-        total_normal[k] = f.normal;
-        let on_j = normal * f.normal + f.tangential;
-        acc.force[j] += on_j;
-        acc.force[i] -= on_j;
-        if FRICTION {
-            // T acts at the contact point, d/2 from each centre.
-            let torque = -0.5 * d * normal.cross(f.tangential);
-            acc.torque[i] += torque;
-            acc.torque[j] += torque;
-        }
-        acc.virial += on_j * r;
-        if overlap > acc.deepest.2 {
-            acc.deepest = (p.i, p.j, overlap);
-        }
+        touches.push(Touch {
+            k: k as u32,
+            i: p.i,
+            j: p.j,
+            lever: 0.5 * d,
+            branch: r,
+            kinematics: ContactKinematics {
+                normal,
+                overlap: 1.0 - d,
+                overlap_rate: dv.dot(normal),
+                slip,
+                pivot_angle,
+            },
+        });
     }
 }

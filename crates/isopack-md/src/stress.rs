@@ -13,8 +13,8 @@
 use glam::{DMat3, DVec3};
 use isopack_contact::ContactHistory;
 
-use isopack_neighbors::NeighborPair;
 use crate::params::StressControl;
+use isopack_neighbors::NeighborPair;
 
 /// Stress control resolved for one packing: prescribed stresses, the cell
 /// mass and the strain-rate cap in 1/τ.

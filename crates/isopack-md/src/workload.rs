@@ -1,7 +1,7 @@
 //! Reproducible packings for tests, examples and benchmarks.
 
 use glam::DVec3;
-use isopack_core::{Beads, Cell, Material, Packing};
+use isopack_core::{Beads, Cell, Friction, Material, Packing};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -22,8 +22,7 @@ pub fn random_loose_packing(
     let mut s: Vec<DVec3> = Vec::with_capacity(n);
     while s.len() < n {
         let candidate = DVec3::new(rng.random(), rng.random(), rng.random());
-        if s
-            .iter()
+        if s.iter()
             .all(|other| cell.separation(*other, candidate).length_squared() > 1.0)
         {
             s.push(candidate);
@@ -56,4 +55,17 @@ pub fn compressed_random_packing(
     };
     md.run(&criteria, time, &mut |_| {})?;
     Ok(md.packing())
+}
+
+/// The benchmark workload (`cargo xtask bench md` and the criterion bench):
+/// glass at κ = 39000 (ν = 0.3, ζ = 0.98), `n` beads compressed without
+/// friction from Φ = 0.3 for 20 τ (Φ ≈ 0.63, 5–6 contacts per bead; with
+/// µ = 0.3 from the start it would jam near Φ ≈ 0.59 with 4), returned with
+/// the material switched to µ = 0.3 so the runs that follow are frictional.
+pub fn dense_frictional_workload(n: usize, seed: u64) -> Result<Packing, MdError> {
+    let frictional = Material::from_kappa(39000.0, 0.3, Friction::Coulomb(0.3), 0.98)?;
+    let mut packing =
+        compressed_random_packing(n, seed, frictional.with_friction(Friction::None), 20.0)?;
+    packing.material = frictional;
+    Ok(packing)
 }

@@ -2,7 +2,7 @@
 //! backbone (n = 4000 beads, z ≈ 4.6, frictional): assembling K(1), and the
 //! full check (assembly, reused symbolic factorisation, numeric Cholesky).
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_main, Criterion};
 use isopack_contact::HertzMindlin;
 use isopack_core::{Friction, Material};
 use isopack_rigidity::{
@@ -41,9 +41,13 @@ fn rigidity(c: &mut Criterion) {
     });
 }
 
-criterion_group! {
-    name = benches;
-    config = Criterion::default().sample_size(10);
-    targets = rigidity
+// `criterion_group!` expands to an undocumented `pub fn`.
+#[allow(missing_docs)]
+mod group {
+    criterion::criterion_group! {
+        name = benches;
+        config = criterion::Criterion::default().sample_size(10);
+        targets = super::rigidity
+    }
 }
-criterion_main!(benches);
+criterion_main!(group::benches);

@@ -138,16 +138,8 @@ pub(crate) fn constitutive(c: &NetContact, model: ContactModel, width: usize) ->
     let g = jacobian(c, model);
     let k = stiffness(c, model);
     let rows = model.rows_per_contact();
-    // kg = K_c G_c
-    let mut kg = [[0.0; MAX_WIDTH]; 3];
-    for (r, kg_row) in kg.iter_mut().enumerate().take(rows) {
-        for s in 0..rows {
-            let krs = k.col(s)[r];
-            for col in 0..width {
-                kg_row[col] += krs * g[s][col];
-            }
-        }
-    }
+    // K_c G_c (the frictionless K_c has only its (0, 0) entry).
+    let kg = times(k, &g, width);
     let mut out = [[0.0; MAX_WIDTH]; MAX_WIDTH];
     for (a, out_row) in out.iter_mut().enumerate().take(width) {
         for r in 0..rows {
@@ -225,10 +217,10 @@ fn outer(u: DVec3, v: DVec3) -> DMat3 {
 fn times(m: DMat3, x: &Rows3, width: usize) -> Rows3 {
     let mut out = [[0.0; MAX_WIDTH]; 3];
     for (r, out_row) in out.iter_mut().enumerate() {
-        for s in 0..3 {
+        for (s, x_row) in x.iter().enumerate() {
             let mrs = m.col(s)[r];
-            for col in 0..width {
-                out_row[col] += mrs * x[s][col];
+            for (o, xv) in out_row.iter_mut().zip(x_row).take(width) {
+                *o += mrs * xv;
             }
         }
     }

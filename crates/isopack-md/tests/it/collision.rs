@@ -22,11 +22,20 @@ fn head_on_collision_lasts_the_hertz_contact_time() {
     let v = 0.1;
     let t_c = hertz_contact_time(material.e_tilde(), v);
     let cell = Cell::cubic(5.0).unwrap();
-    let s = vec![DVec3::new(0.3, 0.5, 0.5), DVec3::new(0.3 + 1.02 / 5.0, 0.5, 0.5)];
+    let s = vec![
+        DVec3::new(0.3, 0.5, 0.5),
+        DVec3::new(0.3 + 1.02 / 5.0, 0.5, 0.5),
+    ];
     let mut beads = Beads::at_rest(s);
     beads.vel[0] = DVec3::new(0.5 * v, 0.0, 0.0);
     beads.vel[1] = DVec3::new(-0.5 * v, 0.0, 0.0);
-    let packing = Packing { cell, diameter: 1.0, beads, contacts: Vec::new(), material };
+    let packing = Packing {
+        cell,
+        diameter: 1.0,
+        beads,
+        contacts: Vec::new(),
+        material,
+    };
     let mut params = MdParams::new(material);
     params.cell = CellControl::Fixed;
     params.time_step = TimeStep::Fixed(t_c / 2000.0);

@@ -21,15 +21,21 @@ pub fn random_gas(n: usize, phi: f64, seed: u64, material: Material) -> Packing 
 /// Random velocities (uniform in [-v, v]³, zero total momentum) and spins.
 pub fn stir(packing: &mut Packing, v: f64, spin: f64, seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut uniform = |a: f64| DVec3::new(
-        rng.random_range(-a..a),
-        rng.random_range(-a..a),
-        rng.random_range(-a..a),
-    );
+    let mut uniform = |a: f64| {
+        DVec3::new(
+            rng.random_range(-a..a),
+            rng.random_range(-a..a),
+            rng.random_range(-a..a),
+        )
+    };
     let n = packing.n() as f64;
     for b in 0..packing.n() {
         packing.beads.vel[b] = uniform(v);
-        packing.beads.omega[b] = if spin > 0.0 { uniform(spin) } else { DVec3::ZERO };
+        packing.beads.omega[b] = if spin > 0.0 {
+            uniform(spin)
+        } else {
+            DVec3::ZERO
+        };
     }
     let mean = packing.beads.vel.iter().copied().sum::<DVec3>() / n;
     packing.beads.vel.iter_mut().for_each(|u| *u -= mean);

@@ -51,7 +51,10 @@ fn frictionless_compression_reaches_an_isostatic_equilibrium() {
     assert_eq!(report.outcome, RunOutcome::Equilibrium, "{report:?}");
     let packing = md.packing();
     let (z_star, rattlers) = backbone_coordination(&packing, 4);
-    println!("z* = {z_star}, rattlers {rattlers}, Φ = {}", packing.solid_fraction());
+    println!(
+        "z* = {z_star}, rattlers {rattlers}, Φ = {}",
+        packing.solid_fraction()
+    );
     assert!((5.95..=6.25).contains(&z_star), "z* = {z_star}");
     let phi = packing.solid_fraction();
     assert!((0.62..0.66).contains(&phi), "Φ = {phi}");

@@ -24,7 +24,10 @@ fn energy_and_momentum_are_conserved_without_dissipation() {
     let mut md = Md::new(packing, params).unwrap();
     let energy = |md: &Md| md.kinetic_energy() + md.elastic_energy();
     let (e0, p0) = (energy(&md), md.momentum());
-    assert!(md.elastic_energy() > 0.1 * e0, "a dense start stores elastic energy");
+    assert!(
+        md.elastic_energy() > 0.1 * e0,
+        "a dense start stores elastic energy"
+    );
     let mut worst: f64 = 0.0;
     for _ in 0..10_000 {
         md.step().unwrap();

@@ -31,7 +31,13 @@ fn fixed(material_friction: Friction) -> MdParams {
 fn a_deep_overlap_names_the_pair_and_the_step() {
     let err = Md::new(two_beads(-0.1, 5.0), fixed(Friction::None)).unwrap_err();
     match err {
-        MdError::Overlap { step, i, j, overlap, .. } => {
+        MdError::Overlap {
+            step,
+            i,
+            j,
+            overlap,
+            ..
+        } => {
             assert_eq!((step, i, j), (0, 0, 1));
             assert!((overlap - 0.1).abs() < 1e-12);
         }
@@ -63,12 +69,25 @@ fn inconsistent_parameters_are_rejected() {
     let mut params = fixed(Friction::None);
     params.frozen = vec![true; 3];
     let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
-    assert!(err.to_string().contains("frozen mask has 3 entries"), "{err}");
+    assert!(
+        err.to_string().contains("frozen mask has 3 entries"),
+        "{err}"
+    );
 
     let mut params = fixed(Friction::None);
-    params.external_forces = vec![ExternalForce { bead: 7, force: DVec3::X }];
+    params.external_forces = vec![ExternalForce {
+        bead: 7,
+        force: DVec3::X,
+    }];
     let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
-    assert_eq!(err, MdError::BeadIndex { field: "external_forces", bead: 7, n: 2 });
+    assert_eq!(
+        err,
+        MdError::BeadIndex {
+            field: "external_forces",
+            bead: 7,
+            n: 2
+        }
+    );
 
     let mut params = fixed(Friction::None);
     params.skin = -1.0;

@@ -46,7 +46,11 @@ fn results_do_not_depend_on_how_often_the_list_is_rebuilt() {
     // were lost at a rebuild, tangential forces would differ at O(µN).
     let thin = run(stirred(), params(0.002, 0.98), 300);
     let thick = run(stirred(), params(0.4, 0.98), 300);
-    let t_max = thick.contacts.iter().map(|c| c.tangential.length()).fold(0.0, f64::max);
+    let t_max = thick
+        .contacts
+        .iter()
+        .map(|c| c.tangential.length())
+        .fold(0.0, f64::max);
     assert!(t_max > 1e-3);
     assert!(tangential_gap(&thin, &thick) < 1e-8 * t_max);
 }
@@ -58,7 +62,11 @@ fn a_run_resumed_from_its_packing_continues_the_same_trajectory() {
     let whole = run(stirred(), params(0.1, 0.0), 400);
     let half = run(stirred(), params(0.1, 0.0), 200);
     let resumed = run(half, params(0.1, 0.0), 200);
-    let t_max = whole.contacts.iter().map(|c| c.tangential.length()).fold(0.0, f64::max);
+    let t_max = whole
+        .contacts
+        .iter()
+        .map(|c| c.tangential.length())
+        .fold(0.0, f64::max);
     assert!(tangential_gap(&whole, &resumed) < 1e-8 * t_max);
     for (a, b) in whole.beads.vel.iter().zip(&resumed.beads.vel) {
         assert!((*a - *b).length() < 1e-9);

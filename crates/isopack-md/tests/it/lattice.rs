@@ -12,7 +12,8 @@ use crate::common::glass;
 /// Eq. 16 with 6 contacts per bead (i < j), contact distance d = a − h and
 /// volume per bead d³/√2 gives σ_αα = 2√2 N(h)/d² for each α.
 fn fcc_overlap(law: &HertzMindlin, p: f64) -> f64 {
-    let excess = |h: f64| 2.0 * std::f64::consts::SQRT_2 * law.normal_force(h) / (1.0 - h).powi(2) - p;
+    let excess =
+        |h: f64| 2.0 * std::f64::consts::SQRT_2 * law.normal_force(h) / (1.0 - h).powi(2) - p;
     let (mut lo, mut hi) = (0.0, 0.01);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);

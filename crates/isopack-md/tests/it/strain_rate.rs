@@ -17,7 +17,10 @@ fn inertia_number_never_exceeds_its_cap() {
         ..StressControl::isotropic(4.0)
     });
     let mut md = Md::new(gas, params).unwrap();
-    let criteria = Equilibrium { check_interval: 0.05, ..Equilibrium::paper() };
+    let criteria = Equilibrium {
+        check_interval: 0.05,
+        ..Equilibrium::paper()
+    };
     let mut largest: f64 = 0.0;
     let mut phi = Vec::new();
     md.run(&criteria, 5.0, &mut |o| {
@@ -26,8 +29,14 @@ fn inertia_number_never_exceeds_its_cap() {
     })
     .unwrap();
     assert!(largest <= i_max * (1.0 + 1e-12), "I reached {largest}");
-    assert!(largest >= i_max * (1.0 - 1e-12), "the cap never bound: I ≤ {largest}");
+    assert!(
+        largest >= i_max * (1.0 - 1e-12),
+        "the cap never bound: I ≤ {largest}"
+    );
     // Capped isotropic compression: Φ grows at most by the factor e^{3 I t/τ}.
     let bound = 0.3 * (3.0 * i_max * 5.0 * 2.0f64).exp();
-    assert!(phi.iter().all(|&p| p <= bound * (1.0 + 1e-9)), "Φ beyond {bound}");
+    assert!(
+        phi.iter().all(|&p| p <= bound * (1.0 + 1e-9)),
+        "Φ beyond {bound}"
+    );
 }

@@ -1,5 +1,6 @@
 //! The stress tensor of eq. 8 equals a brute-force virial sum.
 
+use glam::DMat3;
 use isopack_contact::HertzMindlin;
 use isopack_core::{DVec3, Friction};
 use isopack_md::{CellControl, Md, MdParams};
@@ -17,14 +18,10 @@ fn stress_equals_brute_force_virial_with_friction_and_damping() {
     let md = Md::new(packing.clone(), params).unwrap();
 
     let law = HertzMindlin::new(&material);
-    let mut sigma = [[0.0f64; 3]; 3];
     let v = &packing.beads.vel;
-    for b in 0..packing.n() {
-        for (a, row) in sigma.iter_mut().enumerate() {
-            for (c, x) in row.iter_mut().enumerate() {
-                *x += v[b][a] * v[b][c];
-            }
-        }
+    let mut sigma = DMat3::ZERO;
+    for u in v {
+        sigma += outer(*u, *u);
     }
     for (i, j, r) in brute_force_pairs(&packing, 1.0) {
         let n = r.normalize();
@@ -36,23 +33,27 @@ fn stress_equals_brute_force_virial_with_friction_and_damping() {
             .iter()
             .find(|c| (c.i as usize, c.j as usize) == (i, j))
             .map_or(DVec3::ZERO, |c| c.tangential);
-        let f = normal * n + t;
-        for (a, row) in sigma.iter_mut().enumerate() {
-            for (c, x) in row.iter_mut().enumerate() {
-                *x += f[a] * r[c];
-            }
-        }
+        sigma += outer(normal * n + t, r);
     }
-    let volume = packing.cell.volume();
-    let stress = md.stress();
-    for a in 0..3 {
-        for c in 0..3 {
-            let expected = sigma[a][c] / volume;
-            let got = stress.col(c)[a];
-            assert!(
-                (got - expected).abs() < 1e-9 * (1.0 + expected.abs()),
-                "σ[{a}][{c}] = {got} vs brute force {expected}"
-            );
-        }
-    }
+    let expected = sigma / packing.cell.volume();
+    let error = (md.stress() - expected).abs().to_cols_array();
+    let scale = expected
+        .abs()
+        .to_cols_array()
+        .into_iter()
+        .fold(0.0, f64::max);
+    assert!(
+        error.iter().all(|e| *e < 1e-9 * scale),
+        "eq. 8 {:?} vs brute force {expected:?}",
+        md.stress()
+    );
+}
+
+/// Entry (α, β) = a^α b^β, written out independently of the crate's.
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols_array_2d(&[
+        [a.x * b.x, a.y * b.x, a.z * b.x],
+        [a.x * b.y, a.y * b.y, a.z * b.y],
+        [a.x * b.z, a.y * b.z, a.z * b.z],
+    ])
 }

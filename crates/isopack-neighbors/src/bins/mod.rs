@@ -31,8 +31,10 @@ pub(crate) struct Bins {
     cell_of: Vec<usize>,
     /// Scratch: wrapped position and floor of each bead, in input order.
     wrapped: Vec<(DVec3, [i8; 3])>,
-    /// Scratch of the pair search: kept candidates of one bead.
-    hits: Vec<u64>,
+    /// Scratch of the pair search: kept candidates of one block.
+    hits: Vec<search::Hit>,
+    /// Scratch of the pair search: x-neighbour runs of each cell column.
+    x_pieces: Vec<search::XPieces>,
 }
 
 impl Bins {
@@ -111,13 +113,18 @@ fn wrap_checked(bead: usize, s: DVec3) -> Result<(DVec3, [i8; 3]), NeighborError
                 value: x,
             });
         }
-        let f = x.floor();
-        let w = x - f;
-        // A tiny negative x gives x − ⌊x⌋ == 1.0 in floating point.
-        (p[axis], floor[axis]) = if w >= 1.0 {
-            (0.0, f as i8 + 1)
+        (p[axis], floor[axis]) = if (0.0..1.0).contains(&x) {
+            // The usual case, and `floor` is a library call on baseline x86-64.
+            (x, 0)
         } else {
-            (w, f as i8)
+            let f = x.floor();
+            let w = x - f;
+            // A tiny negative x gives x − ⌊x⌋ == 1.0 in floating point.
+            if w >= 1.0 {
+                (0.0, f as i8 + 1)
+            } else {
+                (w, f as i8)
+            }
         };
     }
     Ok((DVec3::from_array(p), floor))

@@ -23,7 +23,9 @@ impl Bins {
     pub(crate) fn search(&mut self, lengths: DVec3, range: f64, out: &mut Vec<NeighborPair>) {
         let [mx, my, mz] = self.dims;
         let range2 = range * range;
-        let x_pieces: Vec<XPieces> = (0..mx).map(|cx| XPieces::new(cx, mx)).collect();
+        let mut x_pieces = std::mem::take(&mut self.x_pieces);
+        x_pieces.clear();
+        x_pieces.extend((0..mx).map(|cx| XPieces::new(cx, mx)));
         let mut hits = std::mem::take(&mut self.hits);
         let mut strips = [Strip::EMPTY; MAX_STRIPS];
         for cz in 0..mz {
@@ -42,6 +44,7 @@ impl Bins {
             }
         }
         self.hits = hits;
+        self.x_pieces = x_pieces;
     }
 
     /// The strips of home cell `cx` of `home_row`: `strips[0]` is the home
@@ -95,68 +98,79 @@ impl Bins {
         count + 1
     }
 
-    /// All pairs with a bead of the home cell `strips[0]` as first member.
+    /// All pairs with a bead of the home cell as first member. Each
+    /// home × strip block is scanned as one flat loop and the kept pairs of
+    /// all blocks are converted in one pass: with about two beads per cell,
+    /// loop exits, not distances, are what costs.
     fn search_home_cell(
         &self,
         strips: &[Strip],
         home_end: usize,
         lengths: DVec3,
         range2: f64,
-        hits: &mut Vec<u64>,
+        hits: &mut Vec<Hit>,
         out: &mut Vec<NeighborPair>,
     ) {
-        let Some(home) = strips.first() else {
+        let Some(&first) = strips.first() else {
             return;
         };
-        let candidates: usize = strips.iter().map(|s| (s.end - s.start) as usize).sum();
-        if hits.len() < candidates {
-            hits.resize(candidates, 0);
+        let home = Strip {
+            end: home_end as u32,
+            ..first
+        };
+        let blocks = home.len() * strips.iter().map(Strip::len).sum::<usize>();
+        if hits.len() < blocks {
+            hits.resize(blocks, Hit::default());
         }
-        for a in home.start as usize..home_end {
-            let pa = self.pos[a];
-            // Later beads of the home cell (and the +x cell merged with it).
-            let mut kept = self.scan::<false>(pa, a + 1, home, 0, lengths, range2, hits, 0);
-            for (id, strip) in strips.iter().enumerate().skip(1) {
-                let start = strip.start as usize;
-                kept = if strip.cells == [0; 3] {
-                    self.scan::<false>(pa, start, strip, id, lengths, range2, hits, kept)
-                } else {
-                    self.scan::<true>(pa, start, strip, id, lengths, range2, hits, kept)
-                };
-            }
-            for &hit in &hits[..kept] {
-                let (b, id) = ((hit & 0xffff_ffff) as usize, (hit >> 32) as usize);
-                out.push(self.pair(a, b, strips[id].cells));
-            }
+        // Strip 0 is the home cell itself (and the +x cell after it): keep
+        // b > a only, so each home pair is listed once.
+        let mut kept = self.scan::<true>(&home, &first, 0, lengths, range2, hits, 0);
+        for (id, strip) in strips.iter().enumerate().skip(1) {
+            kept = self.scan::<false>(&home, strip, id, lengths, range2, hits, kept);
+        }
+        for hit in &hits[..kept] {
+            let strip = &strips[usize::from(hit.strip)];
+            out.push(self.pair(hit.a as usize, hit.b as usize, strip.cells));
         }
     }
 
-    /// Records in `hits[kept..]` the beads `b` of `strip` from `start` on
-    /// whose image is closer than the range to `pa`, as `b | id << 32`;
-    /// returns the new count. Branch-free: each candidate is written and
-    /// kept by advancing the count. `SHIFTED = false` skips adding a zero
-    /// shift (bit-identical, as x + 0 = x). With one cell along an axis a
-    /// bead may meet its own image, at distance ≥ min L > range: not kept.
+    /// Appends to `hits[kept..]` every (a, b), `a` in `home`, `b` in
+    /// `strip`, whose image is closer than the range, and returns the new
+    /// count. Branch-free: each candidate is written and kept by advancing
+    /// the count, and `(a, b)` steps through the block with a conditional
+    /// move. Adding a zero shift is exact (x + 0 = x), so one loop serves all
+    /// strips. `UPPER` keeps only b > a. With one cell along an axis a bead
+    /// may meet its own image, at distance ≥ min L > range: not kept.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn scan<const SHIFTED: bool>(
+    fn scan<const UPPER: bool>(
         &self,
-        pa: DVec3,
-        start: usize,
+        home: &Strip,
         strip: &Strip,
         id: usize,
         lengths: DVec3,
         range2: f64,
-        hits: &mut [u64],
+        hits: &mut [Hit],
         mut kept: usize,
     ) -> usize {
-        let end = strip.end as usize;
-        let tag = (id as u64) << 32;
-        for (b, &pb) in (start..end).zip(&self.pos[start..end]) {
+        let (first, last) = (strip.start as usize, strip.end as usize - 1);
+        let (mut a, mut b) = (home.start as usize, first);
+        // At most MAX_STRIPS strips.
+        let strip_id = id as u8;
+        for _ in 0..home.len() * strip.len() {
             // Same operation order as Cell::separation: (s_j − s_i) − round(…).
-            let d = if SHIFTED { pb - pa + strip.shift } else { pb - pa };
-            hits[kept] = b as u64 | tag;
-            kept += usize::from((lengths * d).length_squared() < range2);
+            let d = self.pos[b] - self.pos[a] + strip.shift;
+            let close = (lengths * d).length_squared() < range2;
+            // Sorted indices < n ≤ u32::MAX (checked by the caller).
+            hits[kept] = Hit {
+                a: a as u32,
+                b: b as u32,
+                strip: strip_id,
+            };
+            kept += usize::from(close && (!UPPER || b > a));
+            let row_done = b == last;
+            a += usize::from(row_done);
+            b = if row_done { first } else { b + 1 };
         }
         kept
     }
@@ -179,6 +193,14 @@ impl Bins {
     }
 }
 
+/// A candidate pair of sorted beads and the strip it was seen through.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Hit {
+    a: u32,
+    b: u32,
+    strip: u8,
+}
+
 /// A run of sorted beads (one cell or adjacent cells of an x-row) seen
 /// through one image shift, in cells and as a fractional vector.
 #[derive(Clone, Copy)]
@@ -197,6 +219,10 @@ impl Strip {
         shift: DVec3::ZERO,
     };
 
+    fn len(&self) -> usize {
+        (self.end - self.start) as usize
+    }
+
     fn new(start: u32, end: u32, cells: [i8; 3]) -> Self {
         let shift = DVec3::new(cells[0].into(), cells[1].into(), cells[2].into());
         Strip {
@@ -211,8 +237,8 @@ impl Strip {
 /// The x-neighbours −1, 0, +1 of cell `cx` as runs of cells adjacent in
 /// memory with one shift each: one run inside the row, two at its ends,
 /// three when the row has a single cell.
-#[derive(Clone, Copy)]
-struct XPieces {
+#[derive(Clone, Copy, Debug)]
+pub(super) struct XPieces {
     pieces: [(usize, usize, i8); 3],
     count: usize,
 }
@@ -247,5 +273,48 @@ fn step(c: usize, offset: i8, m: usize) -> (usize, i8) {
         (n as usize - m, 1)
     } else {
         (n as usize, 0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+    use isopack_core::Cell;
+
+    use super::Bins;
+
+    /// One or two cells along an axis (reachable only through the cell cap
+    /// or wide cells): every pair within the range is found once, with the
+    /// nearest image, as a brute-force scan finds it.
+    #[test]
+    fn one_and_two_cells_per_axis_match_brute_force() {
+        let lengths = DVec3::new(2.5, 3.1, 5.0);
+        let cell = Cell::new(lengths).expect("box");
+        let s: Vec<DVec3> = (0..60u32)
+            .map(|k| {
+                let f = f64::from(k);
+                DVec3::new((f * 0.618_034) % 1.0, (f * 0.414_214) % 1.0, (f * 0.732_051) % 1.0)
+            })
+            .collect();
+        let range = 1.2;
+        for width in [5.0, 2.4] {
+            let mut bins = Bins::default();
+            bins.bin(lengths, width, &s).expect("in range");
+            let mut found = Vec::new();
+            bins.search(lengths, range, &mut found);
+            found.sort_unstable_by_key(|p| (p.i, p.j));
+            let mut expected = Vec::new();
+            for i in 0..s.len() {
+                for j in i + 1..s.len() {
+                    if cell.separation(s[i], s[j]).length_squared() < range * range {
+                        let image = (-(s[j] - s[i]).round()).to_array().map(|x| x as i8);
+                        expected.push((i as u32, j as u32, image));
+                    }
+                }
+            }
+            assert!(expected.len() > 50, "the test needs pairs");
+            let found: Vec<_> = found.iter().map(|p| (p.i, p.j, p.image)).collect();
+            assert_eq!(found, expected, "cell width {width}");
+        }
     }
 }

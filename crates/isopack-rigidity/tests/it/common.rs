@@ -142,7 +142,7 @@ pub fn random_network(
     let s: Vec<DVec3> = positions.iter().map(|&r| cell.to_frac(r)).collect();
     let core = n - divalent.min(n);
     let mut pairs = Vec::new();
-    let mut tangential = |rng: &mut ChaCha8Rng| {
+    let tangential = |rng: &mut ChaCha8Rng| {
         if frictional {
             0.3 * DVec3::new(rng.random(), rng.random(), rng.random()) - DVec3::splat(0.15)
         } else {

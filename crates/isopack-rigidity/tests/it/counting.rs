@@ -107,12 +107,15 @@ fn frictional_fcc_counts() {
 #[test]
 fn indeterminacy_of_a_decorated_fcc_follows_eq_34() {
     // Frictional FCC (n = 32, h = 12n) plus 2 divalent beads, each touching
-    // two crystal beads: N*_f = 6·34 + 3, k = 3 + 2, and the 2·3 new rows
-    // cancel the 2·6 new dofs less the 2 rollings, so h is unchanged.
+    // two crystal beads: N*_f = 6·34 + 3, k = 3 + 2; each adds 6 dofs, 6
+    // rows and one rolling, hence one self-stress (its wedging, Fig. 10):
+    // h = 12n + 2.
     use isopack_rigidity::Network;
     let mut p = fcc_packing(2, 0.7405 * 1.003, true);
     let law = isopack_contact::HertzMindlin::new(&p.material);
-    for (a, b) in [(0u32, 1u32), (5, 9)] {
+    // Two crystal contacts, far apart: each new bead sits over one of them.
+    let pairs = [0, 100].map(|k| (p.contacts[k].i, p.contacts[k].j));
+    for (a, b) in pairs {
         let (sa, sb) = (p.beads.s[a as usize], p.beads.s[b as usize]);
         let mid = p.cell.to_real(sa) + 0.5 * p.cell.separation(sa, sb);
         // Out of the line of a and b, at distance 0.999 from both.
@@ -143,9 +146,9 @@ fn indeterminacy_of_a_decorated_fcc_follows_eq_34() {
     assert_eq!(report.impeded_rollings, vec![32, 33]);
     let counts = report.indeterminacy(&net).unwrap();
     assert_eq!(counts.mechanisms, 5);
-    assert_eq!(counts.self_stresses, 12 * 32);
+    assert_eq!(counts.self_stresses, 12 * 32 + 2);
     let dense = dense_rank(&net, DEFAULT_RANK_TOLERANCE).unwrap();
-    assert_eq!((dense.mechanisms, dense.self_stresses), (5, 12 * 32));
+    assert_eq!((dense.mechanisms, dense.self_stresses), (5, 12 * 32 + 2));
     // Eq. 34: h/N*_f ≈ (z** − 4)/4, exact up to the 3s of N*_f and k.
     let exact = (3.0 * counts.backbone_contacts as f64 + 3.0 + counts.divalent_beads as f64
         - counts.dofs as f64)

@@ -7,5 +7,6 @@ mod counting;
 mod equilibrium;
 mod errors;
 mod floppy;
+mod md_packings;
 mod properties;
 mod stiffness;

@@ -111,11 +111,10 @@ fn geometric_stiffness_rotates_forces_with_a_rigid_rotation() {
         let u_scale = u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let k1u = apply(&k1);
         let k2u = apply(&k2);
-        for k in 0..net.dofs() {
+        for (k, v) in k1u.iter().enumerate() {
             assert!(
-                k1u[k].abs() < 1e-12 * k1_scale * u_scale,
-                "seed {seed}: K(1)U[{k}] = {}",
-                k1u[k]
+                v.abs() < 1e-12 * k1_scale * u_scale,
+                "seed {seed}: K(1)U[{k}] = {v}"
             );
         }
         for v in 0..2 * p.n() {
