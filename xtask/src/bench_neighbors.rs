@@ -1,6 +1,7 @@
 //! `cargo xtask bench neighbors`: time of a full Verlet-list build and of the
 //! validity check, n = 4000 uniformly random beads (seeded SplitMix64) in a
-//! cube at Φ = 0.45 and Φ = 0.64, cutoff 1, skin 0.1, one thread.
+//! cube at Φ = 0.45 and Φ = 0.64, cutoff 1, skin 0.1, one thread (and the
+//! build once more with the parallel search on rayon's global pool).
 //!
 //! `us` is the mean on-CPU time of the calling thread per operation over
 //! many repetitions (`/proc/thread-self/schedstat`, Linux), so time the
@@ -28,26 +29,23 @@ pub fn run() -> anyhow::Result<()> {
         let s = uniform_positions(N, SEED);
         let mut list = VerletList::new(1.0, SKIN)?;
         list.build(&cell, &s)?;
-        let timing = time_us(BUILD_REPEATS, || list.build(&cell, &s).context("build"))?;
-        print_line(
-            "neighbors.build",
-            phi,
-            BUILD_REPEATS,
-            timing,
-            list.pairs().len(),
-        );
+        // With the parallel search the calling thread's on-CPU time means
+        // little: read `wall_us_min` for that line.
+        for (name, parallel) in [
+            ("neighbors.build", false),
+            ("neighbors.build_parallel", true),
+        ] {
+            list.set_parallel(parallel);
+            let timing = time_us(BUILD_REPEATS, || list.build(&cell, &s).context("build"))?;
+            print_line(name, phi, BUILD_REPEATS, timing, list.pairs().len());
+        }
         let moved: Vec<DVec3> = s.iter().map(|&si| si + DVec3::splat(1e-4)).collect();
         let timing = time_us(CHECK_REPEATS, || {
             std::hint::black_box(list.is_valid(&cell, &moved));
             Ok(())
         })?;
-        print_line(
-            "neighbors.is_valid",
-            phi,
-            CHECK_REPEATS,
-            timing,
-            list.pairs().len(),
-        );
+        let name = "neighbors.is_valid";
+        print_line(name, phi, CHECK_REPEATS, timing, list.pairs().len());
     }
     Ok(())
 }
