@@ -25,9 +25,12 @@ fn build(c: &mut Criterion) {
         let (cell, s) = random_beads(phi, 7);
         let mut list = VerletList::new(1.0, SKIN).expect("valid parameters");
         list.build(&cell, &s).expect("box large enough");
-        c.bench_function(&format!("neighbors::build/n={N}/phi={phi}"), |b| {
-            b.iter(|| list.build(&cell, &s).expect("box large enough"))
-        });
+        for (name, parallel) in [("build", false), ("build_parallel", true)] {
+            list.set_parallel(parallel);
+            c.bench_function(&format!("neighbors::{name}/n={N}/phi={phi}"), |b| {
+                b.iter(|| list.build(&cell, &s).expect("box large enough"))
+            });
+        }
     }
 }
 

@@ -10,7 +10,9 @@
 //! whether the list is still provably complete after bead moves *and* box
 //! deformation ([`VerletList::is_valid`], proof in the [`VerletList`] doc);
 //! and proposes a spatial (Morton) ordering of beads for cache locality
-//! ([`spatial_order`], [`permute`], [`invert_permutation`]).
+//! ([`spatial_order`], [`permute`], [`invert_permutation`]). The pair search
+//! can run on the rayon pool ([`VerletList::set_parallel`]); the list is
+//! the same bit for bit.
 //!
 //! Sorted `(i, j)` order is the pair identity the MD engine relies on: the
 //! tangential history of each contact is carried from the old list to the

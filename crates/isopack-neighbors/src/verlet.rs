@@ -1,7 +1,9 @@
 use glam::DVec3;
 use isopack_core::Cell;
 
-use crate::bins::Bins;
+use rayon::prelude::*;
+
+use crate::bins::{Bins, SearchScratch};
 use crate::counting::counting_sort;
 use crate::{NeighborError, NeighborPair};
 
@@ -55,8 +57,12 @@ pub struct VerletList {
     built: bool,
     builds: u64,
     bins: Bins,
-    /// Pairs in search order, before the sort into CSR rows.
-    unsorted: Vec<NeighborPair>,
+    /// Search buffers and found pairs of each slab of z-layers.
+    slabs: Vec<SearchScratch>,
+    parallel: bool,
+    /// Scratch of the sort: pairs ordered by `j`, and their run starts.
+    by_j: Vec<NeighborPair>,
+    column_offsets: Vec<u32>,
 }
 
 impl VerletList {
@@ -79,7 +85,10 @@ impl VerletList {
             built: false,
             builds: 0,
             bins: Bins::default(),
-            unsorted: Vec::new(),
+            slabs: Vec::new(),
+            parallel: false,
+            by_j: Vec::new(),
+            column_offsets: Vec::new(),
         })
     }
 
@@ -88,7 +97,8 @@ impl VerletList {
     /// accounted for). Errors if any box length is ≤ 2·(cutoff + skin), a
     /// coordinate is not finite or out of range, or there are more than
     /// `u32::MAX` beads. After an error the list is invalid until rebuilt.
-    /// Does not allocate once its buffers have grown to the system size.
+    /// The serial search does not allocate once its buffers have grown to
+    /// the system size.
     pub fn build(&mut self, cell: &Cell, s: &[DVec3]) -> Result<(), NeighborError> {
         self.built = false;
         if u32::try_from(s.len()).is_err() {
@@ -105,13 +115,11 @@ impl VerletList {
                 });
             }
         }
-        self.bins.bin(lengths, range * std::env::var("NB_W").ok().and_then(|v| v.parse::<f64>().ok()).unwrap_or(1.0), s)?;
-        self.unsorted.clear();
-        self.bins.search(lengths, range, &mut self.unsorted);
-        if u32::try_from(self.unsorted.len()).is_err() {
-            return Err(NeighborError::TooManyPairs {
-                count: self.unsorted.len(),
-            });
+        self.bins.bin(lengths, range, s)?;
+        self.search(lengths, range);
+        let found: usize = self.slabs.iter().map(|slab| slab.pairs.len()).sum();
+        if u32::try_from(found).is_err() {
+            return Err(NeighborError::TooManyPairs { count: found });
         }
         self.sort_into_rows(s.len());
         self.reference.clear();
@@ -122,28 +130,70 @@ impl VerletList {
         Ok(())
     }
 
-    /// Counting sort by `i`, then each (short) row by `j`: linear time, and
-    /// the result is independent of the search order.
+    /// The pair search, over slabs of z-layers on the rayon pool when
+    /// [`set_parallel`](Self::set_parallel) asked for it. Each slab keeps
+    /// its own buffers across builds.
+    fn search(&mut self, lengths: DVec3, range: f64) {
+        self.bins.prepare_search();
+        let layers = self.bins.z_layers();
+        let slabs = if self.parallel {
+            (2 * rayon::current_num_threads()).min(layers)
+        } else {
+            1
+        };
+        if self.slabs.len() != slabs {
+            self.slabs.resize_with(slabs, SearchScratch::default);
+        }
+        let bins = &self.bins;
+        let slab_layers = |k: usize| k * layers / slabs..(k + 1) * layers / slabs;
+        if slabs == 1 {
+            bins.search(0..layers, lengths, range, &mut self.slabs[0]);
+        } else {
+            self.slabs
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, slab)| bins.search(slab_layers(k), lengths, range, slab));
+        }
+    }
+
+    /// Two stable counting sorts, by `j` then by `i` (LSD radix on the
+    /// pair of indices), of the pairs of all slabs: linear time,
+    /// branch-free (sorting each short row on its own cost a mispredicted
+    /// loop exit per row), and the result does not depend on the search
+    /// order or the number of slabs.
     fn sort_into_rows(&mut self, n: usize) {
-        let pairs = &mut self.pairs;
-        pairs.resize(
-            self.unsorted.len(),
-            NeighborPair {
-                i: 0,
-                j: 0,
-                image: [0; 3],
-            },
-        );
-        let unsorted = &self.unsorted;
+        const BLANK: NeighborPair = NeighborPair {
+            i: 0,
+            j: 0,
+            image: [0; 3],
+        };
+        let found = self.slabs.iter().map(|slab| slab.pairs.len()).sum();
+        let (by_j, pairs) = (&mut self.by_j, &mut self.pairs);
+        by_j.resize(found, BLANK);
+        pairs.resize(found, BLANK);
         counting_sort(
-            unsorted.iter().map(|p| p.i as usize),
+            self.slabs
+                .iter()
+                .flat_map(|slab| slab.pairs.iter().copied()),
+            |p| p.j as usize,
+            n,
+            &mut self.column_offsets,
+            |p, slot| by_j[slot] = p,
+        );
+        counting_sort(
+            by_j.iter().copied(),
+            |p| p.i as usize,
             n,
             &mut self.row_offsets,
-            |k, slot| pairs[slot] = unsorted[k],
+            |p, slot| pairs[slot] = p,
         );
-        for row in self.row_offsets.windows(2) {
-            insertion_sort_by_j(&mut pairs[row[0] as usize..row[1] as usize]);
-        }
+    }
+
+    /// Runs the pair search of later builds in parallel on the current rayon
+    /// pool (`true`) or on the calling thread (`false`, the default). The
+    /// list is the same either way, bit for bit.
+    pub fn set_parallel(&mut self, parallel: bool) {
+        self.parallel = parallel;
     }
 
     /// True while no pair closer than `cutoff` can be missing from the list
@@ -222,18 +272,6 @@ impl VerletList {
 
     fn range(&self) -> f64 {
         self.cutoff + self.skin
-    }
-}
-
-/// Rows hold a handful of pairs (about 3.5 at Φ = 0.64, skin 0.1), where a
-/// plain insertion sort beats the general-purpose sort's set-up.
-fn insertion_sort_by_j(row: &mut [NeighborPair]) {
-    for k in 1..row.len() {
-        let mut m = k;
-        while m > 0 && row[m - 1].j > row[m].j {
-            row.swap(m - 1, m);
-            m -= 1;
-        }
     }
 }
 

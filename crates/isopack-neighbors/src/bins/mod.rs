@@ -5,6 +5,8 @@ use crate::NeighborError;
 
 mod search;
 
+pub(crate) use search::SearchScratch;
+
 /// Largest |s| accepted by the binning: far enough for beads that drifted
 /// between builds, small enough that every image fits an `i8`.
 const MAX_ABS_FRACTIONAL: f64 = 32.0;
@@ -31,8 +33,6 @@ pub(crate) struct Bins {
     cell_of: Vec<usize>,
     /// Scratch: wrapped position and floor of each bead, in input order.
     wrapped: Vec<(DVec3, [i8; 3])>,
-    /// Scratch of the pair search: kept candidates of one block.
-    hits: Vec<search::Hit>,
     /// Scratch of the pair search: x-neighbour runs of each cell column.
     x_pieces: Vec<search::XPieces>,
 }
@@ -66,10 +66,11 @@ impl Bins {
             &self.wrapped,
         );
         counting_sort(
-            self.cell_of.iter().copied(),
+            self.cell_of.iter().copied().enumerate(),
+            |&(_, cell)| cell,
             cells,
             &mut self.cell_start,
-            |b, slot| {
+            |(b, _), slot| {
                 pos[slot] = wrapped[b].0;
                 floor[slot] = wrapped[b].1;
                 // b < n ≤ u32::MAX, checked by the caller.

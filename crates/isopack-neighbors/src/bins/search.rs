@@ -17,18 +17,45 @@ const FULL_ROWS: [(i8, i8); 4] = [(-1, 1), (0, 1), (1, 1), (1, 0)];
 /// 4 full rows × at most 3 wrapped pieces.
 const MAX_STRIPS: usize = 14;
 
+/// Per-thread scratch and output of the pair search.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct SearchScratch {
+    /// Kept candidates of one home cell.
+    hits: Vec<Hit>,
+    /// Pairs found, `i < j`, in search order.
+    pub(crate) pairs: Vec<NeighborPair>,
+}
+
 impl Bins {
-    /// Appends every pair closer than `range` (centre distance, real units)
-    /// to `out`, each once, `i < j`, in no particular order.
-    pub(crate) fn search(&mut self, lengths: DVec3, range: f64, out: &mut Vec<NeighborPair>) {
+    /// Number of cell layers along z, the unit of work of the search.
+    pub(crate) fn z_layers(&self) -> usize {
+        self.dims[2]
+    }
+
+    /// Sets up the search after a binning (the x-neighbour runs of each
+    /// column of cells).
+    pub(crate) fn prepare_search(&mut self) {
+        let mx = self.dims[0];
+        self.x_pieces.clear();
+        self.x_pieces.extend((0..mx).map(|cx| XPieces::new(cx, mx)));
+    }
+
+    /// Replaces `scratch.pairs` by every pair closer than `range` (centre
+    /// distance, real units) whose first member lies in the z-layers
+    /// `layers`, each once, `i < j`, in no particular order. Over all
+    /// layers this is every pair once. Needs [`Bins::prepare_search`].
+    pub(crate) fn search(
+        &self,
+        layers: std::ops::Range<usize>,
+        lengths: DVec3,
+        range: f64,
+        scratch: &mut SearchScratch,
+    ) {
         let [mx, my, mz] = self.dims;
         let range2 = range * range;
-        let mut x_pieces = std::mem::take(&mut self.x_pieces);
-        x_pieces.clear();
-        x_pieces.extend((0..mx).map(|cx| XPieces::new(cx, mx)));
-        let mut hits = std::mem::take(&mut self.hits);
         let mut strips = [Strip::EMPTY; MAX_STRIPS];
-        for cz in 0..mz {
+        scratch.pairs.clear();
+        for cz in layers {
             for cy in 0..my {
                 let rows = FULL_ROWS.map(|(oy, oz)| {
                     let (ny, wy) = step(cy, oy, my);
@@ -36,15 +63,13 @@ impl Bins {
                     ((nz * my + ny) * mx, [wy, wz])
                 });
                 let home_row = (cz * my + cy) * mx;
-                for (cx, pieces) in x_pieces.iter().enumerate() {
+                for (cx, pieces) in self.x_pieces.iter().enumerate() {
                     let (count, home_end) = self.strips(home_row, cx, &rows, pieces, &mut strips);
                     let strips = &strips[..count];
-                    self.search_home_cell(strips, home_end, lengths, range2, &mut hits, out);
+                    self.search_home_cell(strips, home_end, lengths, range2, scratch);
                 }
             }
         }
-        self.hits = hits;
-        self.x_pieces = x_pieces;
     }
 
     /// The strips of home cell `cx` of `home_row`: `strips[0]` is the home
@@ -108,9 +133,9 @@ impl Bins {
         home_end: usize,
         lengths: DVec3,
         range2: f64,
-        hits: &mut Vec<Hit>,
-        out: &mut Vec<NeighborPair>,
+        scratch: &mut SearchScratch,
     ) {
+        let SearchScratch { hits, pairs: out } = scratch;
         let Some(&first) = strips.first() else {
             return;
         };
@@ -176,26 +201,25 @@ impl Bins {
     }
 
     /// The half-list entry for sorted beads `a`, `b` with cell shift `w`:
-    /// in input coordinates `s = p + ⌊s⌋` the image is `w + ⌊s_a⌋ − ⌊s_b⌋`.
+    /// in input coordinates `s = p + ⌊s⌋` the image is `w + ⌊s_a⌋ − ⌊s_b⌋`,
+    /// negated if the pair is stored the other way round. Branch-free: which
+    /// bead has the lower index is a coin toss, a branch on it mispredicts
+    /// half the time.
     fn pair(&self, a: usize, b: usize, w: [i8; 3]) -> NeighborPair {
         let (fa, fb) = (self.floor[a], self.floor[b]);
-        let image: [i8; 3] = std::array::from_fn(|k| w[k] + fa[k] - fb[k]);
         let (i, j) = (self.bead[a], self.bead[b]);
-        if i < j {
-            NeighborPair { i, j, image }
-        } else {
-            NeighborPair {
-                i: j,
-                j: i,
-                image: image.map(|x| -x),
-            }
+        let sign = if i < j { 1 } else { -1 };
+        NeighborPair {
+            i: i.min(j),
+            j: i.max(j),
+            image: std::array::from_fn(|k| sign * (w[k] + fa[k] - fb[k])),
         }
     }
 }
 
 /// A candidate pair of sorted beads and the strip it was seen through.
 #[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Hit {
+struct Hit {
     a: u32,
     b: u32,
     strip: u8,
@@ -293,15 +317,21 @@ mod tests {
         let s: Vec<DVec3> = (0..60u32)
             .map(|k| {
                 let f = f64::from(k);
-                DVec3::new((f * 0.618_034) % 1.0, (f * 0.414_214) % 1.0, (f * 0.732_051) % 1.0)
+                DVec3::new(
+                    (f * 0.618_034) % 1.0,
+                    (f * 0.414_214) % 1.0,
+                    (f * 0.732_051) % 1.0,
+                )
             })
             .collect();
         let range = 1.2;
         for width in [5.0, 2.4] {
             let mut bins = Bins::default();
             bins.bin(lengths, width, &s).expect("in range");
-            let mut found = Vec::new();
-            bins.search(lengths, range, &mut found);
+            bins.prepare_search();
+            let mut scratch = super::SearchScratch::default();
+            bins.search(0..bins.z_layers(), lengths, range, &mut scratch);
+            let mut found = scratch.pairs;
             found.sort_unstable_by_key(|p| (p.i, p.j));
             let mut expected = Vec::new();
             for i in 0..s.len() {

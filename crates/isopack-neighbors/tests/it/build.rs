@@ -54,6 +54,19 @@ proptest! {
         prop_assert_eq!(list.row_offsets(), fresh.row_offsets());
     }
 
+    /// The parallel search gives the serial list bit for bit, on a pool of
+    /// three threads (more slabs than cores, uneven slab sizes).
+    #[test]
+    fn parallel_build_equals_serial(sys in systems()) {
+        let serial = built(&sys.cell, &sys.s, sys.cutoff, sys.skin);
+        let mut parallel = VerletList::new(sys.cutoff, sys.skin).expect("valid parameters");
+        parallel.set_parallel(true);
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(3).build().expect("pool");
+        pool.install(|| parallel.build(&sys.cell, &sys.s)).expect("box large enough");
+        prop_assert_eq!(parallel.pairs(), serial.pairs());
+        prop_assert_eq!(parallel.row_offsets(), serial.row_offsets());
+    }
+
     /// Coordinates left unwrapped (shifted by whole periods, or just outside
     /// [0,1)): the same pairs, and images that give the true separation.
     #[test]
