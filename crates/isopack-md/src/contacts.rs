@@ -29,6 +29,13 @@ pub(crate) struct ContactStore {
 }
 
 impl ContactStore {
+    /// Heap memory held, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        self.history.capacity() * size_of::<ContactHistory>()
+            + (self.elastic_normal.capacity() + self.total_normal.capacity()) * size_of::<f64>()
+            + self.carry.capacity() * size_of::<(u32, u32, ContactHistory)>()
+    }
+
     /// Keeps the histories of the touching pairs of `pairs` before the list
     /// is rebuilt.
     pub fn stash(&mut self, pairs: &[NeighborPair]) {

@@ -40,6 +40,19 @@ pub(crate) struct Accumulator {
 }
 
 impl Accumulator {
+    /// Makes room for `pairs` touching pairs, so that evaluations do not
+    /// allocate until the list grows (called at each list build).
+    pub fn reserve(&mut self, pairs: usize) {
+        self.touches
+            .reserve_exact(pairs.saturating_sub(self.touches.len()));
+    }
+
+    /// Heap memory held, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        (self.force.capacity() + self.torque.capacity()) * size_of::<DVec3>()
+            + self.touches.capacity() * size_of::<Touch>()
+    }
+
     fn reset(&mut self, n: usize) {
         self.force.clear();
         self.force.resize(n, DVec3::ZERO);
@@ -118,7 +131,6 @@ pub(crate) struct Touch {
     j: u32,
     /// Half the centre distance: lever arm of T about each centre.
     lever: f64,
-    branch: DVec3,
     kinematics: ContactKinematics,
 }
 
@@ -162,7 +174,7 @@ fn accumulate<const FRICTION: bool>(
             acc.torque[i] += torque;
             acc.torque[j] += torque;
         }
-        acc.virial += on_j * t.branch;
+        acc.virial += on_j * (normal * (2.0 * t.lever));
         if t.kinematics.overlap > acc.deepest.2 {
             acc.deepest = (t.i, t.j, t.kinematics.overlap);
         }
@@ -211,7 +223,6 @@ fn find_touching<const FRICTION: bool>(
             i: p.i,
             j: p.j,
             lever: 0.5 * d,
-            branch: r,
             kinematics: ContactKinematics {
                 normal,
                 overlap: 1.0 - d,

@@ -2,7 +2,7 @@
 //! pair or the field, and the step.
 
 use isopack_core::{Beads, Cell, DVec3, Friction, Packing};
-use isopack_md::{CellControl, ExternalForce, Md, MdError, MdParams, StressControl};
+use isopack_md::{CellControl, Equilibrium, ExternalForce, Md, MdError, MdParams, StressControl};
 
 use crate::common::glass;
 
@@ -111,4 +111,18 @@ fn inconsistent_parameters_are_rejected() {
 fn a_cell_too_small_for_the_neighbour_list_is_reported() {
     let err = Md::new(two_beads(0.05, 2.1), fixed(Friction::None)).unwrap_err();
     assert!(matches!(err, MdError::Neighbors { step: 0, .. }), "{err}");
+}
+
+#[test]
+fn a_run_needs_a_time_limit_and_a_check_interval() {
+    let mut md = Md::new(two_beads(0.5, 5.0), fixed(Friction::None)).unwrap();
+    let criteria = Equilibrium::paper();
+    let err = md.run(&criteria, f64::NAN, &mut |_| {}).unwrap_err();
+    assert!(err.to_string().contains("max_time"), "{err}");
+    let never = Equilibrium {
+        check_interval: 0.0,
+        ..criteria
+    };
+    let err = md.run(&never, 1.0, &mut |_| {}).unwrap_err();
+    assert!(err.to_string().contains("check_interval"), "{err}");
 }

@@ -75,14 +75,23 @@ fn a_run_resumed_from_its_packing_continues_the_same_trajectory() {
 
 #[test]
 fn lowering_friction_caps_every_tangential_force() {
-    let packing = stirred();
-    let mut md = Md::new(packing, params(0.1, 0.98)).unwrap();
     let mu = 0.02;
-    md.set_material(glass(Friction::Coulomb(mu), 0.98)).unwrap();
+    let lower = glass(Friction::Coulomb(mu), 0.98);
+    let capped = |out: &Packing| {
+        assert_eq!(out.material.friction(), Friction::Coulomb(mu));
+        assert!(out.contacts.iter().any(|c| c.tangential.length() > 0.0));
+        for c in &out.contacts {
+            assert!(c.tangential.length() <= mu * c.normal_force * (1.0 + 1e-12));
+        }
+    };
+    // Mid-run (procedure B lowers µ on a running engine)...
+    let mut md = Md::new(stirred(), params(0.1, 0.98)).unwrap();
+    md.set_material(lower).unwrap();
     md.step().unwrap();
-    let out = md.packing();
-    assert_eq!(out.material.friction(), Friction::Coulomb(mu));
-    for c in &out.contacts {
-        assert!(c.tangential.length() <= mu * c.normal_force * (1.0 + 1e-12));
-    }
+    capped(&md.packing());
+    // ... or on resuming a packing made with µ = 0.3, before any step.
+    let mut resumed = params(0.1, 0.98);
+    resumed.material = lower;
+    let made_with_03 = run(stirred(), params(0.1, 0.98), 10);
+    capped(&Md::new(made_with_03, resumed).unwrap().packing());
 }

@@ -1,19 +1,23 @@
 //! The MD engine: state, the velocity-Verlet step and the run loop.
 
+mod observables;
+mod setup;
+
 use std::sync::Arc;
 
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 use isopack_contact::HertzMindlin;
-use isopack_core::{Beads, Cell, ContactRecord, Material, Packing};
-use rayon::{ThreadPool, ThreadPoolBuilder};
+use isopack_core::{Cell, Material, Packing, ParamError};
+use rayon::ThreadPool;
 
 use crate::contacts::ContactStore;
-use crate::equilibrium::{Equilibrium, EquilibriumState, Observation, RunOutcome, RunReport};
+use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport};
 use crate::forces::{evaluate_contacts, Accumulator, BeadView};
 use crate::params::{CellControl, ExternalForce, MdParams};
-use crate::stress::{contact_virial, kinetic_tensor, touching, CellDynamics};
+use crate::stress::CellDynamics;
 use crate::MdError;
 use isopack_neighbors::VerletList;
+use setup::{bead_index, check_packing, mobility, thread_pool};
 
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
 /// (2/5) m (a/2)² = m a²/10.
@@ -61,7 +65,10 @@ impl Md {
     /// Builds the engine from a packing (diameter 1). Contact histories are
     /// restored from `packing.contacts` (their tangential forces and
     /// deflections), so a run can resume exactly where another stopped.
-    /// Forces are evaluated at once, without advancing time.
+    /// Forces are evaluated at once, without advancing time (so a lower µ
+    /// in `params` already caps the restored tangential forces). A
+    /// `Packing` does not carry the cell rate L̇: a stress-controlled run
+    /// resumed from one starts with the cell at rest.
     pub fn new(packing: Packing, params: MdParams) -> Result<Md, MdError> {
         params.validate()?;
         let n = check_packing(&packing)?;
@@ -146,14 +153,24 @@ impl Md {
         Ok(())
     }
 
-    /// Steps until `criteria` hold or `max_time` (in τ) has elapsed, calling
-    /// `observer` at every check (every `criteria.check_interval`).
+    /// Steps until `criteria` hold or `max_time` (in τ, may be infinite)
+    /// has elapsed, calling `observer` at every check (every
+    /// `criteria.check_interval`, and once at the start).
     pub fn run(
         &mut self,
         criteria: &Equilibrium,
         max_time: f64,
         observer: &mut dyn FnMut(&Observation),
     ) -> Result<RunReport, MdError> {
+        ParamError::positive("check_interval", criteria.check_interval)?;
+        if max_time.is_nan() || max_time < 0.0 {
+            return Err(ParamError {
+                field: "max_time",
+                value: max_time,
+                reason: "must be >= 0 (infinity runs until equilibrium)",
+            }
+            .into());
+        }
         let start = (self.step, self.time);
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
         loop {
@@ -181,141 +198,6 @@ impl Md {
                 self.step()?;
             }
         }
-    }
-
-    /// The current packing: positions wrapped into the cell, velocities
-    /// `L·ṡ`, total forces and torques on the beads, and the touching
-    /// contacts sorted by (i, j) with their elastic N and tangential T.
-    pub fn packing(&self) -> Packing {
-        let lengths = self.cell.lengths();
-        let contacts = touching(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        )
-        .map(|(p, h, &n)| ContactRecord {
-            i: p.i,
-            j: p.j,
-            branch: h.normal * (1.0 - h.overlap),
-            normal_force: n,
-            tangential: h.tangential,
-        })
-        .collect();
-        Packing {
-            cell: self.cell,
-            diameter: 1.0,
-            beads: Beads {
-                s: self.s.iter().map(|s| Cell::wrap(*s)).collect(),
-                vel: self.sdot.iter().map(|v| *v * lengths).collect(),
-                omega: self.omega.clone(),
-                force: self.acc[0].force.clone(),
-                torque: self.acc[0].torque.clone(),
-            },
-            contacts,
-            material: self.params.material,
-        }
-    }
-
-    /// The current observation (criteria values, Φ, pressures, contacts, I).
-    pub fn observe(&mut self) -> Observation {
-        let elastic = self.elastic_stress();
-        let kinetic = self.kinetic_stress();
-        let stress_error = self.dynamics.map_or(0.0, |d| {
-            let diag = DVec3::new(elastic.x_axis.x, elastic.y_axis.y, elastic.z_axis.z);
-            ((diag - d.stresses).abs() / d.stresses).max_element()
-        });
-        let (max_force, max_moment) = self.unbalanced_loads();
-        let tau = 1.0 / self.params.cell.reference_pressure().sqrt();
-        let kinetic_energy = self.equilibrium_kinetic_energy();
-        Observation {
-            step: self.step,
-            time: self.time,
-            solid_fraction: self.cell.solid_fraction(self.n(), 1.0),
-            lengths: self.cell.lengths(),
-            pressure_elastic: trace(&elastic) / 3.0,
-            pressure_kinetic: trace(&kinetic) / 3.0,
-            contacts: self.contact_count(),
-            inertia_number: (self.cell_rate / self.cell.lengths()).abs().max_element() * tau,
-            state: EquilibriumState {
-                max_force,
-                max_moment,
-                stress_error,
-                kinetic_energy_per_bead: kinetic_energy / self.n() as f64,
-            },
-        }
-    }
-
-    /// Average stress tensor of eq. 8, entry (α, β) = σ_αβ, in P: kinetic
-    /// part (velocities relative to the affine motion) plus contact part
-    /// with the total (elastic + viscous) contact forces.
-    pub fn stress(&self) -> DMat3 {
-        let (virial, _) = contact_virial(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.total_normal,
-        );
-        virial / self.cell.volume() + self.kinetic_stress()
-    }
-
-    /// Elastic contact part of eq. 8 (Hertz N and elastic T only), in P.
-    pub fn elastic_stress(&self) -> DMat3 {
-        let (virial, _) = contact_virial(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        );
-        virial / self.cell.volume()
-    }
-
-    /// Kinetic part of eq. 8, `Σ m (L ṡ) ⊗ (L ṡ) / Ω`, in P.
-    pub fn kinetic_stress(&self) -> DMat3 {
-        let l = self.cell.lengths();
-        kinetic_tensor(self.sdot.iter().map(|v| *v * l)) / self.cell.volume()
-    }
-
-    /// Kinetic energy of translation (relative to the affine motion) and
-    /// rotation, in Pa³.
-    pub fn kinetic_energy(&self) -> f64 {
-        let l = self.cell.lengths();
-        let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
-        let rotation: f64 = self.omega.iter().map(|w| w.length_squared()).sum();
-        0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
-    }
-
-    /// Kinetic energy the equilibrium criterion bounds: translation of every
-    /// bead, rotation of the beads that touch another. A rattler with no
-    /// contact spins forever (nothing in the model damps a free rotation:
-    /// no rolling resistance, no tangential viscosity) and its spin acts on
-    /// nothing, so it is left out; otherwise the paper's 1e-8 criterion
-    /// could never be met by a frictional packing whose rattlers left their
-    /// last contact spinning. Uses the touching flags of the last
-    /// `unbalanced_loads` call.
-    fn equilibrium_kinetic_energy(&self) -> f64 {
-        let l = self.cell.lengths();
-        let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
-        let rotation: f64 = (self.omega.iter().zip(&self.scratch_touching))
-            .filter(|(_, &touching)| touching)
-            .map(|(w, _)| w.length_squared())
-            .sum();
-        0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
-    }
-
-    /// Elastic energy of the contacts, `Σ (2/15)Ẽ√a h^{5/2} + T²/(2K_T)`
-    /// (eq. 24 and A1), in Pa³ (the PΩ term of eq. 24 is not included).
-    pub fn elastic_energy(&self) -> f64 {
-        touching(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        )
-        .map(|(_, h, _)| self.law.elastic_energy(h.overlap, h.tangential))
-        .sum()
-    }
-
-    /// Total linear momentum `Σ m L ṡ`, in m a/τ.
-    pub fn momentum(&self) -> DVec3 {
-        let l = self.cell.lengths();
-        self.sdot.iter().map(|v| *v * l).sum()
     }
 
     /// Number of beads.
@@ -499,7 +381,10 @@ impl Md {
                 step: self.step,
                 source,
             })?;
-        self.store.restore(self.neighbors.pairs());
+        let pairs = self.neighbors.pairs();
+        self.store.restore(pairs);
+        let per_chunk = pairs.len().div_ceil(self.acc.len());
+        self.acc.iter_mut().for_each(|a| a.reserve(per_chunk));
         Ok(())
     }
 
@@ -562,135 +447,5 @@ impl Md {
         self.dynamics.map_or(DVec3::ZERO, |d| {
             d.acceleration(self.cell.lengths(), kinetic + self.virial)
         })
-    }
-
-    /// Largest net elastic force (with external forces) and moment on a
-    /// mobile bead.
-    fn unbalanced_loads(&mut self) -> (f64, f64) {
-        self.scratch_force.fill(DVec3::ZERO);
-        self.scratch_torque.fill(DVec3::ZERO);
-        self.scratch_touching.fill(false);
-        for ExternalForce { bead, force } in &self.params.external_forces {
-            self.scratch_force[*bead as usize] += *force;
-        }
-        for (p, h, &n) in touching(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        ) {
-            let on_j = h.normal * n + h.tangential;
-            let torque = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
-            self.scratch_force[p.j as usize] += on_j;
-            self.scratch_force[p.i as usize] -= on_j;
-            self.scratch_torque[p.i as usize] += torque;
-            self.scratch_torque[p.j as usize] += torque;
-            self.scratch_touching[p.i as usize] = true;
-            self.scratch_touching[p.j as usize] = true;
-        }
-        let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
-        let max_force = (self.scratch_force.iter().zip(&self.mobility))
-            .map(mobile)
-            .fold(0.0, f64::max);
-        let max_moment = (self.scratch_torque.iter().zip(&self.mobility))
-            .map(mobile)
-            .fold(0.0, f64::max);
-        (max_force, max_moment)
-    }
-
-    /// Number of touching pairs (positive deflection).
-    pub fn contact_count(&self) -> usize {
-        self.store
-            .history
-            .iter()
-            .filter(|h| h.overlap > 0.0)
-            .count()
-    }
-}
-
-/// A pool of `threads` threads, or none for one thread.
-fn thread_pool(threads: usize) -> Result<Option<Arc<ThreadPool>>, MdError> {
-    if threads <= 1 {
-        return Ok(None);
-    }
-    ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map(|pool| Some(Arc::new(pool)))
-        .map_err(|e| MdError::Threads {
-            threads,
-            reason: e.to_string(),
-        })
-}
-
-fn trace(m: &DMat3) -> f64 {
-    m.x_axis.x + m.y_axis.y + m.z_axis.z
-}
-
-fn bead_index(field: &'static str, bead: u32, n: usize) -> MdError {
-    MdError::BeadIndex { field, bead, n }
-}
-
-/// Checks the packing and returns its number of beads.
-fn check_packing(packing: &Packing) -> Result<usize, MdError> {
-    if packing.diameter != 1.0 {
-        return Err(MdError::Packing(format!(
-            "bead diameter is {}, the engine works in units of a (diameter 1)",
-            packing.diameter
-        )));
-    }
-    let beads = &packing.beads;
-    if !beads.is_consistent() {
-        return Err(MdError::Packing(
-            "bead columns have different lengths".into(),
-        ));
-    }
-    let n = beads.len();
-    if n < 2 {
-        return Err(MdError::Packing(format!("{n} beads: need at least 2")));
-    }
-    let finite = |v: &[DVec3]| v.iter().position(|x| !x.is_finite());
-    for (name, column) in [
-        ("s", &beads.s),
-        ("vel", &beads.vel),
-        ("omega", &beads.omega),
-    ] {
-        if let Some(b) = finite(column) {
-            return Err(MdError::Packing(format!(
-                "bead {b}: `{name}` is not finite"
-            )));
-        }
-    }
-    let sorted = packing
-        .contacts
-        .windows(2)
-        .all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j));
-    if let Some(c) = packing
-        .contacts
-        .iter()
-        .find(|c| c.i >= c.j || c.j as usize >= n)
-    {
-        return Err(MdError::Packing(format!(
-            "contact ({}, {}) needs i < j < n = {n}",
-            c.i, c.j
-        )));
-    }
-    if !sorted {
-        return Err(MdError::Packing("contacts are not sorted by (i, j)".into()));
-    }
-    Ok(n)
-}
-
-/// 0 for frozen beads, 1 for mobile ones.
-fn mobility(params: &MdParams, n: usize) -> Result<Vec<f64>, MdError> {
-    match params.frozen.len() {
-        0 => Ok(vec![1.0; n]),
-        len if len == n => Ok(params
-            .frozen
-            .iter()
-            .map(|&f| if f { 0.0 } else { 1.0 })
-            .collect()),
-        len => Err(MdError::Packing(format!(
-            "frozen mask has {len} entries for {n} beads"
-        ))),
     }
 }

@@ -1,0 +1,215 @@
+//! What can be read off the engine: the packing, observations for the
+//! equilibrium criteria, stresses (eq. 8), energies, momentum, memory.
+
+use glam::{DMat3, DVec3};
+use isopack_core::{Beads, Cell, ContactRecord, Packing};
+
+use super::{Md, MOMENT_OF_INERTIA};
+use crate::equilibrium::{EquilibriumState, Observation};
+use crate::forces::Accumulator;
+use crate::params::ExternalForce;
+use crate::stress::{contact_virial, kinetic_tensor, touching};
+
+impl Md {
+    /// The current packing: positions wrapped into the cell, velocities
+    /// `L·ṡ`, total forces and torques on the beads, and the touching
+    /// contacts sorted by (i, j) with their elastic N and tangential T.
+    pub fn packing(&self) -> Packing {
+        let lengths = self.cell.lengths();
+        let contacts = touching(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        )
+        .map(|(p, h, &n)| ContactRecord {
+            i: p.i,
+            j: p.j,
+            branch: h.normal * (1.0 - h.overlap),
+            normal_force: n,
+            tangential: h.tangential,
+        })
+        .collect();
+        Packing {
+            cell: self.cell,
+            diameter: 1.0,
+            beads: Beads {
+                s: self.s.iter().map(|s| Cell::wrap(*s)).collect(),
+                vel: self.sdot.iter().map(|v| *v * lengths).collect(),
+                omega: self.omega.clone(),
+                force: self.acc[0].force.clone(),
+                torque: self.acc[0].torque.clone(),
+            },
+            contacts,
+            material: self.params.material,
+        }
+    }
+
+    /// The current observation (criteria values, Φ, pressures, contacts, I).
+    pub fn observe(&mut self) -> Observation {
+        let elastic = self.elastic_stress();
+        let kinetic = self.kinetic_stress();
+        let stress_error = self.dynamics.map_or(0.0, |d| {
+            let diag = DVec3::new(elastic.x_axis.x, elastic.y_axis.y, elastic.z_axis.z);
+            ((diag - d.stresses).abs() / d.stresses).max_element()
+        });
+        let (max_force, max_moment) = self.unbalanced_loads();
+        let tau = 1.0 / self.params.cell.reference_pressure().sqrt();
+        let kinetic_energy = self.equilibrium_kinetic_energy();
+        Observation {
+            step: self.step,
+            time: self.time,
+            solid_fraction: self.cell.solid_fraction(self.n(), 1.0),
+            lengths: self.cell.lengths(),
+            pressure_elastic: trace(&elastic) / 3.0,
+            pressure_kinetic: trace(&kinetic) / 3.0,
+            contacts: self.contact_count(),
+            inertia_number: (self.cell_rate / self.cell.lengths()).abs().max_element() * tau,
+            state: EquilibriumState {
+                max_force,
+                max_moment,
+                stress_error,
+                kinetic_energy_per_bead: kinetic_energy / self.n() as f64,
+            },
+        }
+    }
+
+    /// Average stress tensor of eq. 8, entry (α, β) = σ_αβ, in P: kinetic
+    /// part (velocities relative to the affine motion) plus contact part
+    /// with the total (elastic + viscous) contact forces.
+    pub fn stress(&self) -> DMat3 {
+        let (virial, _) = contact_virial(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.total_normal,
+        );
+        virial / self.cell.volume() + self.kinetic_stress()
+    }
+
+    /// Elastic contact part of eq. 8 (Hertz N and elastic T only), in P.
+    pub fn elastic_stress(&self) -> DMat3 {
+        let (virial, _) = contact_virial(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        );
+        virial / self.cell.volume()
+    }
+
+    /// Kinetic part of eq. 8, `Σ m (L ṡ) ⊗ (L ṡ) / Ω`, in P.
+    pub fn kinetic_stress(&self) -> DMat3 {
+        let l = self.cell.lengths();
+        kinetic_tensor(self.sdot.iter().map(|v| *v * l)) / self.cell.volume()
+    }
+
+    /// Kinetic energy of translation (relative to the affine motion) and
+    /// rotation, in Pa³.
+    pub fn kinetic_energy(&self) -> f64 {
+        let l = self.cell.lengths();
+        let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
+        let rotation: f64 = self.omega.iter().map(|w| w.length_squared()).sum();
+        0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
+    }
+
+    /// Kinetic energy the equilibrium criterion bounds: translation of every
+    /// bead, rotation of the beads that touch another. A rattler with no
+    /// contact spins forever (nothing in the model damps a free rotation:
+    /// no rolling resistance, no tangential viscosity) and its spin acts on
+    /// nothing, so it is left out; otherwise the paper's 1e-8 criterion
+    /// could never be met by a frictional packing whose rattlers left their
+    /// last contact spinning. Uses the touching flags of the last
+    /// `unbalanced_loads` call.
+    fn equilibrium_kinetic_energy(&self) -> f64 {
+        let l = self.cell.lengths();
+        let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
+        let rotation: f64 = (self.omega.iter().zip(&self.scratch_touching))
+            .filter(|(_, &touching)| touching)
+            .map(|(w, _)| w.length_squared())
+            .sum();
+        0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
+    }
+
+    /// Elastic energy of the contacts, `Σ (2/15)Ẽ√a h^{5/2} + T²/(2K_T)`
+    /// (eq. 24 and A1), in Pa³ (the PΩ term of eq. 24 is not included).
+    pub fn elastic_energy(&self) -> f64 {
+        touching(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        )
+        .map(|(_, h, _)| self.law.elastic_energy(h.overlap, h.tangential))
+        .sum()
+    }
+
+    /// Total linear momentum `Σ m L ṡ`, in m a/τ.
+    pub fn momentum(&self) -> DVec3 {
+        let l = self.cell.lengths();
+        self.sdot.iter().map(|v| *v * l).sum()
+    }
+
+    /// Heap memory held by the engine, in bytes: bead columns, contact
+    /// arrays, scratch buffers, and the neighbour list's pairs, rows and
+    /// reference positions (its binning grid, O(n) words, is not counted).
+    pub fn heap_bytes(&self) -> usize {
+        let vectors = self.s.capacity()
+            + self.sdot.capacity()
+            + self.omega.capacity()
+            + self.scratch_force.capacity()
+            + self.scratch_torque.capacity();
+        // The list keeps its pairs twice (search order and CSR order) and
+        // the positions of its last build.
+        let list = 2 * size_of_val(self.neighbors.pairs())
+            + size_of_val(self.neighbors.row_offsets())
+            + self.n() * size_of::<DVec3>();
+        vectors * size_of::<DVec3>()
+            + self.mobility.capacity() * size_of::<f64>()
+            + self.store.heap_bytes()
+            + self.acc.iter().map(Accumulator::heap_bytes).sum::<usize>()
+            + list
+    }
+
+    /// Largest net elastic force (with external forces) and moment on a
+    /// mobile bead.
+    fn unbalanced_loads(&mut self) -> (f64, f64) {
+        self.scratch_force.fill(DVec3::ZERO);
+        self.scratch_torque.fill(DVec3::ZERO);
+        self.scratch_touching.fill(false);
+        for ExternalForce { bead, force } in &self.params.external_forces {
+            self.scratch_force[*bead as usize] += *force;
+        }
+        for (p, h, &n) in touching(
+            self.neighbors.pairs(),
+            &self.store.history,
+            &self.store.elastic_normal,
+        ) {
+            let on_j = h.normal * n + h.tangential;
+            let torque = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
+            self.scratch_force[p.j as usize] += on_j;
+            self.scratch_force[p.i as usize] -= on_j;
+            self.scratch_torque[p.i as usize] += torque;
+            self.scratch_torque[p.j as usize] += torque;
+            self.scratch_touching[p.i as usize] = true;
+            self.scratch_touching[p.j as usize] = true;
+        }
+        let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
+        let max_force = (self.scratch_force.iter().zip(&self.mobility))
+            .map(mobile)
+            .fold(0.0, f64::max);
+        let max_moment = (self.scratch_torque.iter().zip(&self.mobility))
+            .map(mobile)
+            .fold(0.0, f64::max);
+        (max_force, max_moment)
+    }
+
+    /// Number of touching pairs (positive deflection).
+    pub fn contact_count(&self) -> usize {
+        self.store
+            .history
+            .iter()
+            .filter(|h| h.overlap > 0.0)
+            .count()
+    }
+}
+
+fn trace(m: &DMat3) -> f64 {
+    m.x_axis.x + m.y_axis.y + m.z_axis.z
+}

@@ -1,0 +1,74 @@
+//! What the equilibrium criteria measure.
+
+use isopack_core::{Beads, Cell, DVec3, Friction, Packing};
+use isopack_md::{CellControl, Equilibrium, Md, MdParams};
+
+use crate::common::glass;
+
+/// Beads 0 and 1 touch (deflection 1e-4), bead 2 is alone; each spins.
+fn spinning_trio() -> Packing {
+    let cell = Cell::cubic(6.0).unwrap();
+    let s = vec![
+        DVec3::new(0.2, 0.5, 0.5),
+        DVec3::new(0.2 + (1.0 - 1e-4) / 6.0, 0.5, 0.5),
+        DVec3::new(0.7, 0.1, 0.1),
+    ];
+    let mut beads = Beads::at_rest(s);
+    beads.omega[0] = DVec3::new(0.0, 0.0, 0.01);
+    beads.omega[2] = DVec3::new(0.0, 0.0, 1.0);
+    Packing {
+        cell,
+        diameter: 1.0,
+        beads,
+        contacts: Vec::new(),
+        material: glass(Friction::Coulomb(0.3), 0.98),
+    }
+}
+
+#[test]
+fn a_free_rattlers_spin_does_not_count_against_equilibrium() {
+    // Nothing damps the spin of a bead without contacts, and it acts on
+    // nothing: the criterion counts the spin of touching beads only.
+    let packing = spinning_trio();
+    let mut params = MdParams::new(packing.material);
+    params.cell = CellControl::Fixed;
+    let mut md = Md::new(packing, params).unwrap();
+    let inertia = 0.1;
+    let touching_spin = 0.5 * inertia * 0.01f64.powi(2);
+    let free_spin = 0.5 * inertia * 1.0;
+    assert!((md.kinetic_energy() - (touching_spin + free_spin)).abs() < 1e-15);
+    let observed = md.observe().state.kinetic_energy_per_bead;
+    assert!((observed - touching_spin / 3.0).abs() < 1e-15, "{observed}");
+}
+
+#[test]
+fn the_paper_criteria_are_met_only_when_all_four_hold() {
+    let criteria = Equilibrium::paper();
+    let mut md = Md::new(
+        spinning_trio(),
+        MdParams::new(glass(Friction::Coulomb(0.3), 0.98)),
+    )
+    .unwrap();
+    let state = md.observe().state;
+    // A contact of 1e-4 deflection at κ = 39000 is far from balanced, and
+    // the cell carries almost no stress.
+    assert!(state.max_force > criteria.max_force);
+    assert!(state.stress_error > criteria.stress_tolerance);
+    assert!(!criteria.is_met(&state));
+    let mut relaxed = state;
+    relaxed.max_force = 0.0;
+    relaxed.max_moment = 0.0;
+    relaxed.stress_error = 0.0;
+    relaxed.kinetic_energy_per_bead = 0.0;
+    assert!(criteria.is_met(&relaxed));
+    for field in 0..4 {
+        let mut one_off = relaxed;
+        match field {
+            0 => one_off.max_force = 2e-4,
+            1 => one_off.max_moment = 2e-4,
+            2 => one_off.stress_error = 2e-4,
+            _ => one_off.kinetic_energy_per_bead = 2e-8,
+        }
+        assert!(!criteria.is_met(&one_off), "criterion {field} ignored");
+    }
+}
