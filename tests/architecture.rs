@@ -84,7 +84,10 @@ fn only_rigidity_uses_faer_and_only_io_and_prep_write_files() {
 fn every_crate_is_on_the_architecture_page() {
     let page = fs::read_to_string(root().join("docs/ARCHITECTURE.md")).unwrap();
     for krate in crate_dependencies().keys() {
-        assert!(page.contains(&format!("`crates/{krate}`")), "{krate} missing from docs/ARCHITECTURE.md");
+        assert!(
+            page.contains(&format!("`crates/{krate}`")),
+            "{krate} missing from docs/ARCHITECTURE.md"
+        );
     }
 }
 
@@ -111,7 +114,9 @@ fn every_library_file_opens_with_a_doc_comment() {
         // Module files inside src/ may open with `use` when lib.rs documents
         // them; the crate roots, tests and benches must say what they are.
         let is_root = f.ends_with("src/lib.rs") || f.ends_with("src/main.rs");
-        let is_target = f.components().any(|c| c.as_os_str() == "tests" || c.as_os_str() == "benches");
+        let is_target = f
+            .components()
+            .any(|c| c.as_os_str() == "tests" || c.as_os_str() == "benches");
         if !(is_root || is_target) {
             continue;
         }
@@ -120,5 +125,8 @@ fn every_library_file_opens_with_a_doc_comment() {
             missing.push(f.display().to_string());
         }
     }
-    assert!(missing.is_empty(), "files without a //! opening: {missing:#?}");
+    assert!(
+        missing.is_empty(),
+        "files without a //! opening: {missing:#?}"
+    );
 }

@@ -33,9 +33,9 @@ pub fn run() -> anyhow::Result<()> {
         hs.run_collisions_per_bead(EQUILIBRATION)?;
         let mut best: Option<(f64, f64, u64)> = None;
         for _ in 0..REPEATS {
-            let (cpu0, wall0) = (thread_cpu_seconds()?, Instant::now());
+            let (cpu0, wall0) = (crate::cpu_time::thread_seconds()?, Instant::now());
             let report = hs.run_collisions_per_bead(TIMED)?;
-            let cpu = thread_cpu_seconds()? - cpu0;
+            let cpu = crate::cpu_time::thread_seconds()? - cpu0;
             let wall = wall0.elapsed().as_secs_f64();
             if best.is_none_or(|(c, _, _)| cpu < c) {
                 best = Some((cpu, wall, report.collisions));
@@ -49,17 +49,4 @@ pub fn run() -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-/// On-CPU time of the calling thread, in seconds.
-fn thread_cpu_seconds() -> anyhow::Result<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat")
-        .context("reading /proc/thread-self/schedstat (Linux only)")?;
-    let ns: u64 = text
-        .split_whitespace()
-        .next()
-        .context("empty schedstat")?
-        .parse()
-        .context("parsing schedstat")?;
-    Ok(ns as f64 * 1e-9)
 }

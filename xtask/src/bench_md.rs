@@ -36,12 +36,12 @@ pub fn run() -> anyhow::Result<()> {
         }
         let mut best: Option<(f64, f64)> = None;
         for _ in 0..REPEATS {
-            let (cpu0, wall0) = (process_cpu_seconds()?, Instant::now());
+            let (cpu0, wall0) = (crate::cpu_time::process_seconds()?, Instant::now());
             for _ in 0..STEPS {
                 md.step()?;
             }
             let wall = wall0.elapsed().as_secs_f64();
-            let cpu = process_cpu_seconds()? - cpu0;
+            let cpu = crate::cpu_time::process_seconds()? - cpu0;
             if best.is_none_or(|(w, _)| wall < w) {
                 best = Some((wall, cpu));
             }
@@ -57,25 +57,4 @@ pub fn run() -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-/// On-CPU time of all threads of this process, in seconds.
-fn process_cpu_seconds() -> anyhow::Result<f64> {
-    let mut ns = 0u64;
-    for task in
-        std::fs::read_dir("/proc/self/task").context("reading /proc/self/task (Linux only)")?
-    {
-        let path = task?.path().join("schedstat");
-        // A thread may end between the listing and the read.
-        let Ok(text) = std::fs::read_to_string(&path) else {
-            continue;
-        };
-        ns += text
-            .split_whitespace()
-            .next()
-            .context("empty schedstat")?
-            .parse::<u64>()
-            .context("parsing schedstat")?;
-    }
-    Ok(ns as f64 * 1e-9)
 }

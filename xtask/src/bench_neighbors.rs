@@ -62,24 +62,14 @@ fn time_us(
     mut op: impl FnMut() -> anyhow::Result<()>,
 ) -> anyhow::Result<(f64, f64)> {
     let mut wall_min = f64::INFINITY;
-    let cpu_start = thread_cpu_ns()?;
+    let cpu_start = crate::cpu_time::thread_seconds()?;
     for _ in 0..repeats {
         let start = Instant::now();
         op()?;
         wall_min = wall_min.min(start.elapsed().as_secs_f64() * 1e6);
     }
-    let cpu_us = (thread_cpu_ns()? - cpu_start) as f64 * 1e-3 / repeats as f64;
+    let cpu_us = (crate::cpu_time::thread_seconds()? - cpu_start) * 1e6 / repeats as f64;
     Ok((cpu_us, wall_min))
-}
-
-/// Nanoseconds the calling thread has spent on a CPU (first field of
-/// `/proc/thread-self/schedstat`).
-fn thread_cpu_ns() -> anyhow::Result<u64> {
-    let schedstat = std::fs::read_to_string("/proc/thread-self/schedstat")?;
-    let (on_cpu, _) = schedstat
-        .split_once(' ')
-        .context("unexpected /proc/thread-self/schedstat format")?;
-    Ok(on_cpu.parse()?)
 }
 
 /// `n` positions uniform in the unit cube from SplitMix64 (Steele et al.

@@ -6,8 +6,10 @@
 //!
 //! `assemble_ms` times `constitutive_stiffness`; `check_ms` a fresh
 //! checker's `check` (assembly, springs, AMD + symbolic, numeric);
-//! `cholesky_ms` is their difference. Each is the fastest of a few runs on
-//! this shared machine (the median is printed beside it).
+//! `cholesky_ms` is their difference. Each is the on-CPU time of the calling
+//! thread per call (faer runs sequentially on it), averaged over the
+//! repetitions, so that the other jobs of this shared machine do not count;
+//! the fastest wall time is printed beside it (`*_wall_ms`).
 
 use std::time::Instant;
 
@@ -39,18 +41,18 @@ pub fn run() -> anyhow::Result<()> {
         };
         let packing = diluted_fcc(&spec, material)?;
         let net = Network::backbone(&packing, &vec![true; packing.n()])?;
-        let (assemble, assemble_median) = time_ms(|| {
+        let (assemble, assemble_wall) = time_ms(|| {
             std::hint::black_box(constitutive_stiffness(&net));
             Ok(())
         })?;
         let mut report = None;
-        let (check, check_median) = time_ms(|| {
+        let (check, check_wall) = time_ms(|| {
             report = Some(RigidityChecker::default().check(&net)?);
             Ok(())
         })?;
         let report = report.expect("timed at least once");
         println!(
-            "{{\"assemble_median_ms\":{assemble_median:.2},\"assemble_ms\":{assemble:.2},\"check_median_ms\":{check_median:.1},\"check_ms\":{check:.1},\"cholesky_ms\":{:.1},\"model\":\"{model:?}\",\"n\":{},\"name\":\"rigidity.check\",\"nc\":{},\"nf\":{},\"nnz_l\":{},\"ordering\":\"{}\",\"rigid\":{},\"seed\":{SEED},\"threads\":1}}",
+            "{{\"assemble_ms\":{assemble:.2},\"assemble_wall_ms\":{assemble_wall:.2},\"check_ms\":{check:.1},\"check_wall_ms\":{check_wall:.1},\"cholesky_ms\":{:.1},\"model\":\"{model:?}\",\"n\":{},\"name\":\"rigidity.check\",\"nc\":{},\"nf\":{},\"nnz_l\":{},\"ordering\":\"{}\",\"rigid\":{},\"seed\":{SEED},\"threads\":1}}",
             check - assemble,
             packing.n(),
             net.contacts(),
@@ -63,14 +65,15 @@ pub fn run() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Fastest and median wall time of `op`, in milliseconds.
+/// On-CPU time per call and fastest wall time of `op`, in milliseconds.
 fn time_ms(mut op: impl FnMut() -> anyhow::Result<()>) -> anyhow::Result<(f64, f64)> {
-    let mut times = Vec::with_capacity(REPEATS);
+    let mut wall_min = f64::INFINITY;
+    let cpu_start = crate::cpu_time::thread_seconds()?;
     for _ in 0..REPEATS {
         let start = Instant::now();
         op()?;
-        times.push(start.elapsed().as_secs_f64() * 1e3);
+        wall_min = wall_min.min(start.elapsed().as_secs_f64() * 1e3);
     }
-    times.sort_by(f64::total_cmp);
-    Ok((times[0], times[REPEATS / 2]))
+    let cpu_ms = (crate::cpu_time::thread_seconds()? - cpu_start) * 1e3 / REPEATS as f64;
+    Ok((cpu_ms, wall_min))
 }

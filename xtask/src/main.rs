@@ -6,6 +6,7 @@ mod bench_ed;
 mod bench_md;
 mod bench_neighbors;
 mod bench_rigidity;
+mod cpu_time;
 mod reproduce;
 
 use clap::{Parser, Subcommand};

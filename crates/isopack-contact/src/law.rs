@@ -97,17 +97,18 @@ impl HertzMindlin {
         if h <= 0.0 {
             return 0.0;
         }
-        self.e_tilde / 3.0 * h * h.sqrt()
+        force_from_stiffness(self.normal_stiffness(h), h)
     }
 
     /// Normal stiffness K_N(h) = dN/dh = (Ẽ√a/2) h^{1/2} (eq. 2).
     ///
     /// 0 for h ≤ 0; a NaN deflection gives NaN (`f64::max` would hide it).
+    #[inline]
     pub fn normal_stiffness(&self, h: f64) -> f64 {
         if h <= 0.0 {
             return 0.0;
         }
-        self.e_tilde / 2.0 * h.sqrt()
+        0.5 * self.e_tilde * h.sqrt()
     }
 
     /// Tangential stiffness K_T(h) = (2 − 2ν)/(2 − ν) K_N(h) (eq. 3).
@@ -122,7 +123,13 @@ impl HertzMindlin {
 
     /// Viscous coefficient α(h) = ζ √(2 m K_N(h)) (eq. 5), m = 1.
     pub fn damping_coefficient(&self, h: f64) -> f64 {
-        self.zeta * (2.0 * self.normal_stiffness(h)).sqrt()
+        self.damping_from_stiffness(self.normal_stiffness(h))
+    }
+
+    /// α = ζ √(2 m K_N) from K_N (m = 1).
+    #[inline]
+    fn damping_from_stiffness(&self, normal_stiffness: f64) -> f64 {
+        self.zeta * (2.0 * normal_stiffness).sqrt()
     }
 
     /// Recoverable elastic energy w = (2/15)Ẽ√a h^{5/2} + T²/(2K_T) (A1), in
@@ -149,6 +156,7 @@ impl HertzMindlin {
     ///
     /// A contact with `overlap ≤ 0` carries no force and its tangential
     /// history is cleared.
+    #[inline]
     pub fn update(&self, k: &ContactKinematics, history: &mut ContactHistory) -> ContactForce {
         let h = k.overlap;
         if h <= 0.0 {
@@ -160,14 +168,18 @@ impl HertzMindlin {
                 sliding: false,
             };
         }
-        let elastic_normal = self.normal_force(h);
-        let (tangential, sliding) = self.tangential_force(k, history, elastic_normal);
+        // One square root serves N, K_N, K_T (eqs. 1–3); α needs h^{1/4}.
+        let normal_stiffness = self.normal_stiffness(h);
+        let elastic_normal = force_from_stiffness(normal_stiffness, h);
+        let tangential_stiffness = self.tangential_ratio * normal_stiffness;
+        let (tangential, sliding) =
+            self.tangential_force(k, history, elastic_normal, tangential_stiffness);
         *history = ContactHistory {
             tangential,
             normal: k.normal,
             overlap: h,
         };
-        let viscous = self.damping_coefficient(h) * k.overlap_rate;
+        let viscous = self.damping_from_stiffness(normal_stiffness) * k.overlap_rate;
         ContactForce {
             normal: repulsive_part(elastic_normal + viscous),
             elastic_normal,
@@ -177,11 +189,13 @@ impl HertzMindlin {
     }
 
     /// Slots 2–5: transport, Walton rescaling, increment, Coulomb.
+    #[inline]
     fn tangential_force(
         &self,
         k: &ContactKinematics,
         history: &ContactHistory,
         elastic_normal: f64,
+        tangential_stiffness: f64,
     ) -> (DVec3, bool) {
         if !self.friction.is_frictional() {
             return (DVec3::ZERO, false);
@@ -192,7 +206,7 @@ impl HertzMindlin {
             t *= (k.overlap / history.overlap).sqrt();
         }
         let slip_t = k.slip - k.slip.dot(k.normal) * k.normal;
-        t += self.tangential_stiffness(k.overlap) * slip_t;
+        t += tangential_stiffness * slip_t;
         match self.friction {
             Friction::Coulomb(mu) => {
                 let limit = mu * elastic_normal;
@@ -206,6 +220,12 @@ impl HertzMindlin {
             _ => (t, false),
         }
     }
+}
+
+/// Hertz: N = (Ẽ√a/3) h^{3/2} = (2/3) K_N h, so N reuses K_N's square root.
+#[inline]
+fn force_from_stiffness(normal_stiffness: f64, h: f64) -> f64 {
+    2.0 / 3.0 * normal_stiffness * h
 }
 
 /// Clamps a total normal force at zero (contacts never attract) but lets a
@@ -223,6 +243,7 @@ fn repulsive_part(total: f64) -> f64 {
 /// contact: the minimal rotation taking `n_old` to `n_new` (rolling, B4),
 /// then a rotation by `pivot` about `n_new` (pivoting, B5). Rotations keep
 /// ‖t‖; the round-off normal component is removed and the magnitude restored.
+#[inline]
 fn transport(t: DVec3, n_old: DVec3, n_new: DVec3, pivot: f64) -> DVec3 {
     let mag2 = t.length_squared();
     if mag2 == 0.0 {

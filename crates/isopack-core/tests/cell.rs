@@ -106,6 +106,16 @@ fn fcc_has_twelve_neighbours_at_the_lattice_spacing() {
 
 #[test]
 fn kappa_beyond_f64_range_is_refused() {
-    assert_eq!(Material::from_kappa(1e300, 0.3, Friction::None, 0.0).unwrap_err().field, "kappa");
-    assert_eq!(Material::from_kappa(1e-300, 0.3, Friction::None, 0.0).unwrap_err().field, "kappa");
+    assert_eq!(
+        Material::from_kappa(1e300, 0.3, Friction::None, 0.0)
+            .unwrap_err()
+            .field,
+        "kappa"
+    );
+    assert_eq!(
+        Material::from_kappa(1e-300, 0.3, Friction::None, 0.0)
+            .unwrap_err()
+            .field,
+        "kappa"
+    );
 }

@@ -3,7 +3,11 @@ use serde::Serialize;
 /// Cache key of a step: FNV-1a (64 bit) over the parent's key, the sample
 /// seed and the step's JSON encoding. The chain of keys makes a step's output
 /// a function of everything that produced it.
-pub fn step_key(parent: Option<u64>, seed: u64, step: &impl Serialize) -> Result<u64, serde_json::Error> {
+pub fn step_key(
+    parent: Option<u64>,
+    seed: u64,
+    step: &impl Serialize,
+) -> Result<u64, serde_json::Error> {
     let json = serde_json::to_string(step)?;
     let mut h = Fnv1a::new();
     match parent {

@@ -101,7 +101,14 @@ impl Pipeline {
     ) -> Result<(Packing, Vec<StepRecord>), PrepError> {
         std::fs::create_dir_all(&self.cache_dir).map_err(|source| {
             let path = self.cache_dir.clone();
-            cache_error(&path, isopack_io::IoError::File { op: "create directory", path: path.clone(), source })
+            cache_error(
+                &path,
+                isopack_io::IoError::File {
+                    op: "create directory",
+                    path: path.clone(),
+                    source,
+                },
+            )
         })?;
         let mut parent: Option<u64> = None;
         let mut packing: Option<Packing> = None;
@@ -109,7 +116,9 @@ impl Pipeline {
         for (index, step) in procedure.steps.iter().enumerate() {
             check_shape(procedure, index, step, packing.is_some())?;
             let key = step_key(parent, seed, step)?;
-            let path = self.cache_dir.join(format!("{}-{key:016x}.snap", step.name()));
+            let path = self
+                .cache_dir
+                .join(format!("{}-{key:016x}.snap", step.name()));
             let cached = path.exists();
             events(Event::StepStarted {
                 index,
@@ -127,8 +136,14 @@ impl Pipeline {
                 };
                 let mut provenance = Provenance::new(&procedure.name, step.name(), seed, &record)
                     .map_err(|source| {
-                        cache_error(&path, isopack_io::IoError::Snapshot { path: path.clone(), source })
-                    })?;
+                    cache_error(
+                        &path,
+                        isopack_io::IoError::Snapshot {
+                            path: path.clone(),
+                            source,
+                        },
+                    )
+                })?;
                 provenance.parent = parent.map(|p| format!("{p:016x}"));
                 let snapshot = Snapshot {
                     packing: out,
@@ -155,7 +170,12 @@ impl Pipeline {
     }
 }
 
-fn check_shape(procedure: &Procedure, index: usize, step: &Step, has_input: bool) -> Result<(), PrepError> {
+fn check_shape(
+    procedure: &Procedure,
+    index: usize,
+    step: &Step,
+    has_input: bool,
+) -> Result<(), PrepError> {
     let problem = match (step.needs_input(), has_input) {
         (true, false) => "needs an input packing but comes first",
         (false, true) => "starts from scratch but is not first",
@@ -204,7 +224,12 @@ fn run_step(
 }
 
 /// FCC → event-driven melting → velocities zeroed (Sec. III B 2).
-fn melt(n: usize, phi: f64, material: Material, seed: u64) -> Result<(Packing, StepOutcome), PrepError> {
+fn melt(
+    n: usize,
+    phi: f64,
+    material: Material,
+    seed: u64,
+) -> Result<(Packing, StepOutcome), PrepError> {
     let ed_error = |source| PrepError::Ed {
         step: "gas".into(),
         source,
@@ -256,7 +281,9 @@ fn compress(
     let mut md = Md::new(input, params).map_err(md_error)?;
     md.zero_velocities();
     let report = md
-        .run(&Equilibrium::paper(), max_time, &mut |obs| events(Event::Md(obs)))
+        .run(&Equilibrium::paper(), max_time, &mut |obs| {
+            events(Event::Md(obs))
+        })
         .map_err(md_error)?;
     let state = report.last.state;
     let outcome = StepOutcome::Md {

@@ -13,7 +13,11 @@ fn scratch(name: &str) -> PathBuf {
 
 /// Runs `procedure` and returns the packing and which steps came from the
 /// cache.
-fn run(pipeline: &Pipeline, procedure: &Procedure, seed: u64) -> (isopack_core::Packing, Vec<bool>) {
+fn run(
+    pipeline: &Pipeline,
+    procedure: &Procedure,
+    seed: u64,
+) -> (isopack_core::Packing, Vec<bool>) {
     let mut cached = Vec::new();
     let (packing, _) = pipeline
         .run(procedure, seed, &mut |e| {
@@ -46,7 +50,12 @@ fn finished_steps_are_never_redone_and_resume_is_bit_identical() {
     let compress = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("compress-"))
+        .find(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("compress-")
+        })
         .expect("compress step cached");
     std::fs::remove_file(compress).unwrap();
     let (resumed, cached) = run(&pipeline, &procedure, 7);
@@ -65,9 +74,15 @@ fn records_say_how_each_step_ended() {
     let pipeline = Pipeline::new(&dir);
     let procedure = Procedure::for_state(State::D, 32, 2.0).unwrap();
     let (_, records) = pipeline.run(&procedure, 1, &mut |_| {}).unwrap();
-    assert!(matches!(records[0].outcome, StepOutcome::Gas { collisions_per_bead, .. } if collisions_per_bead > 0.0));
+    assert!(
+        matches!(records[0].outcome, StepOutcome::Gas { collisions_per_bead, .. } if collisions_per_bead > 0.0)
+    );
     match records[1].outcome {
-        StepOutcome::Md { equilibrium, duration, .. } => {
+        StepOutcome::Md {
+            equilibrium,
+            duration,
+            ..
+        } => {
             assert!(!equilibrium, "2 τ cannot equilibrate a gas");
             assert!(duration >= 2.0);
         }
@@ -82,15 +97,23 @@ fn bad_procedures_are_refused_with_a_reason() {
     assert_eq!(e.field, "n");
     let e = Procedure::for_state(State::A, 108, -1.0).unwrap_err();
     assert_eq!(e.field, "max_time");
-    assert!("B".parse::<State>().unwrap_err().contains("no procedure yet"));
+    assert!("B"
+        .parse::<State>()
+        .unwrap_err()
+        .contains("no procedure yet"));
     assert!("Q".parse::<State>().is_err());
 
     // A compression with nothing to compress.
     let mut procedure = Procedure::for_state(State::A, 108, 1.0).unwrap();
     procedure.steps.remove(0);
     let dir = scratch("malformed");
-    let err = Pipeline::new(&dir).run(&procedure, 1, &mut |_| {}).unwrap_err();
-    assert!(matches!(err, PrepError::Malformed { index: 0, .. }), "{err}");
+    let err = Pipeline::new(&dir)
+        .run(&procedure, 1, &mut |_| {})
+        .unwrap_err();
+    assert!(
+        matches!(err, PrepError::Malformed { index: 0, .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("needs an input packing"));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -11,9 +11,7 @@ use std::time::Instant;
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
 use isopack_prep::{Pipeline, Procedure, State};
-use isopack_rigidity::{
-    equilibrium_residual, BeadRole, CellDofs, ContactModel, Network, RigidityChecker, Selection,
-};
+use isopack_rigidity::{equilibrium_residual, ContactModel, Network, RigidityChecker, Selection};
 use isopack_structure::{Backbone, Threshold};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -32,55 +30,52 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let prep_s = started.elapsed().as_secs_f64();
     let law = HertzMindlin::new(&packing.material);
     let backbone = Backbone::identify(&packing, Threshold::paper(packing.material.friction()))?;
-    let mut mask = vec![false; packing.contacts.len()];
-    for &c in &backbone.contacts {
-        mask[c] = true;
-    }
-    let selection = Selection {
-        roles: backbone
-            .in_backbone
-            .iter()
-            .map(|&b| {
-                if b {
-                    BeadRole::Free
-                } else {
-                    BeadRole::Excluded
-                }
-            })
-            .collect(),
-        contacts: Some(mask),
-        cell: CellDofs::Strained,
-        model: ContactModel::of(&law),
-    };
+    let selection = Selection::backbone(&backbone.in_backbone, ContactModel::of(&law))
+        .keep_contacts(&backbone.contacts, packing.contacts.len())?;
     let net = Network::new(&packing, &law, &selection)?;
     let residual = equilibrium_residual(&net, DVec3::ONE);
+    // The whole packing, rattlers included: the MD engine's own criterion.
+    let all = Network::new(
+        &packing,
+        &law,
+        &Selection::whole(packing.n(), ContactModel::of(&law)),
+    )?;
+    let residual_all = equilibrium_residual(&all, DVec3::ONE);
     let started = Instant::now();
     let report = RigidityChecker::default().check(&net)?;
     let check_s = started.elapsed().as_secs_f64();
     let counts = report.indeterminacy(&net);
+    // Eqs. 34–35 count frictional degrees of freedom.
+    let frictional = counts.filter(|_| net.model() == ContactModel::Frictional);
     println!(
-        "{{\"state\":\"{state}\",\"n\":{n},\"seed\":{seed},\"phi\":{:.5},\"backbone\":{},\"contacts\":{},\"rigid\":{},\"verdict\":\"{:?}\",\"k\":{:?},\"h\":{:?},\"divalent\":{},\"z_star\":{:.4},\"x0\":{:.4},\"x2\":{:.4},\"h_per_dof\":{},\"h_per_dof_eq34\":{},\"z_star_0\":{},\"z_star_star\":{},\"z0\":{},\"min_relative_pivot\":{:e},\"nnz_l\":{},\"max_force\":{:e},\"max_torque\":{:e},\"stress_error\":{:e},\"prep_s\":{prep_s:.1},\"check_s\":{check_s:.2}}}",
+        "{{\"state\":\"{state}\",\"n\":{n},\"seed\":{seed},\"phi\":{:.5},\"backbone\":{},\"contacts\":{},\"rigid\":{},\"verdict\":\"{:?}\",\"k\":{},\"h\":{},\"divalent\":{},\"z_star\":{:.4},\"x0\":{:.4},\"x2\":{:.4},\"h_per_dof\":{},\"h_per_dof_eq34\":{},\"z_star_0\":{},\"z_star_star\":{},\"z0\":{},\"min_relative_pivot\":{:e},\"nnz_l\":{},\"max_force\":{:e},\"max_torque\":{:e},\"stress_error\":{:e},\"max_force_all\":{:e},\"prep_s\":{prep_s:.1},\"check_s\":{check_s:.2}}}",
         packing.solid_fraction(),
         net.free_beads(),
         net.contacts(),
         report.is_rigid(),
         report.verdict,
-        report.mechanisms(),
-        report.self_stresses(),
+        json(report.mechanisms().map(|k| k.to_string())),
+        json(report.self_stresses().map(|h| h.to_string())),
         report.impeded_rollings.len(),
         2.0 * net.contacts() as f64 / net.free_beads() as f64,
         1.0 - net.free_beads() as f64 / n as f64,
         report.impeded_rollings.len() as f64 / n as f64,
-        counts.map_or("null".into(), |c| format!("{:.4}", c.h_per_dof())),
-        counts.map_or("null".into(), |c| format!("{:.4}", c.h_per_dof_eq34())),
-        counts.map_or("null".into(), |c| format!("{:.4}", c.z_star_0())),
-        counts.map_or("null".into(), |c| format!("{:.4}", c.z_star_star())),
-        counts.map_or("null".into(), |c| format!("{:.4}", c.z0())),
+        json(counts.map(|c| format!("{:.4}", c.h_per_dof()))),
+        json(frictional.map(|c| format!("{:.4}", c.h_per_dof_eq34()))),
+        json(frictional.map(|c| format!("{:.4}", c.z_star_0()))),
+        json(frictional.map(|c| format!("{:.4}", c.z_star_star()))),
+        json(frictional.map(|c| format!("{:.4}", c.z0()))),
         report.min_relative_pivot,
         report.nnz_l,
         residual.max_force().map_or(0.0, |m| m.1),
         residual.max_torque().map_or(0.0, |m| m.1),
         residual.stress_error(),
+        residual_all.max_force().map_or(0.0, |m| m.1),
     );
     Ok(())
+}
+
+/// A JSON number from an optional value (`null` when absent).
+fn json(value: Option<String>) -> String {
+    value.unwrap_or_else(|| "null".into())
 }

@@ -98,17 +98,27 @@ pub(crate) fn jacobian(c: &NetContact, model: ContactModel) -> Rows3 {
 /// Contact stiffness block (eq. 13) in global components:
 /// `K_N n⊗n + K_T (1 − n⊗n)`; frictionless: `K_N` in entry (0, 0).
 pub(crate) fn stiffness(c: &NetContact, model: ContactModel) -> DMat3 {
+    stiffness_with(c, model, c.kn, c.kt)
+}
+
+/// Square root of the contact stiffness block: `√K_N n⊗n + √K_T (1 − n⊗n)`.
+pub(crate) fn stiffness_root(c: &NetContact, model: ContactModel) -> DMat3 {
+    stiffness_with(c, model, c.kn.sqrt(), c.kt.sqrt())
+}
+
+fn stiffness_with(c: &NetContact, model: ContactModel, normal: f64, tangential: f64) -> DMat3 {
     match model {
         ContactModel::Frictional => {
-            let nn = DMat3::from_cols(
-                c.normal * c.normal.x,
-                c.normal * c.normal.y,
-                c.normal * c.normal.z,
-            );
-            c.kn * nn + c.kt * (DMat3::IDENTITY - nn)
+            let nn = outer(c.normal, c.normal);
+            normal * nn + tangential * (DMat3::IDENTITY - nn)
         }
-        ContactModel::Frictionless => DMat3::from_diagonal(DVec3::new(c.kn, 0.0, 0.0)),
+        ContactModel::Frictionless => DMat3::from_diagonal(DVec3::new(normal, 0.0, 0.0)),
     }
+}
+
+/// `K_c^{1/2} G_c`: the rows of the stiffness-weighted rigidity matrix.
+pub(crate) fn weighted_jacobian(c: &NetContact, model: ContactModel, width: usize) -> Rows3 {
+    times(stiffness_root(c, model), &jacobian(c, model), width)
 }
 
 /// Contact force vector of the contact: `N n + T` (frictional) or `N`.
@@ -169,7 +179,7 @@ pub(crate) fn geometric(c: &NetContact, model: ContactModel, width: usize) -> Sq
     let n = c.normal;
     let r = c.branch.length();
     let t = c.tangential;
-    let nn = DMat3::from_cols(n * n.x, n * n.y, n * n.z);
+    let nn = outer(n, n);
     let a = c.normal_force / r * (DMat3::IDENTITY - nn) - outer(n, t) / r;
     // Δr over local columns.
     let mut dr = [[0.0; MAX_WIDTH]; 3];

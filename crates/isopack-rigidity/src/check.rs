@@ -231,7 +231,7 @@ fn factor(
     if let Some(bad) = diagonal.iter().position(|v| !v.is_finite()) {
         return Err(RigidityError::LinearAlgebra {
             stage: "numeric Cholesky",
-            detail: format!("non-finite diagonal entry at {}", net.dof(bad)),
+            detail: format!("non-finite diagonal entry at {}", net.name_dof(bad)),
         });
     }
     let par = match params.threads {
@@ -260,7 +260,7 @@ fn factor(
         Default::default(),
     );
     if let Err(LltError::NonPositivePivot { index }) = result {
-        let dof = net.dof(original(index));
+        let dof = net.name_dof(original(index));
         return Ok((
             Verdict::Floppy {
                 dof,
@@ -278,7 +278,7 @@ fn factor(
         .unwrap_or((0, f64::INFINITY));
     let verdict = if rho_min < params.pivot_tolerance {
         Verdict::Floppy {
-            dof: net.dof(original(k_min)),
+            dof: net.name_dof(original(k_min)),
             relative_pivot: rho_min,
         }
     } else {

@@ -7,7 +7,8 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::svd::{svd, svd_scratch, ComputeSvdVectors};
 use faer::{Mat, MatRef, Par};
 
-use crate::assemble::{contact_stiffness, rigidity_matrix};
+use crate::assemble::rigidity_matrix;
+use crate::blocks::{self, LocalDofs};
 use crate::impede::{CheckParams, Impedances};
 use crate::network::Network;
 use crate::RigidityError;
@@ -38,6 +39,7 @@ pub struct DenseRank {
 /// Rank of G by dense SVD, with zero singular values below
 /// `relative_tolerance · σ_max`.
 pub fn dense_rank(net: &Network, relative_tolerance: f64) -> Result<DenseRank, RigidityError> {
+    ensure_small(net.rows(), net.dofs())?;
     let g = rigidity_matrix(net).to_dense();
     let (singular_values, _) = singular_decomposition(g.as_ref(), false)?;
     let rank = count_above(&singular_values, relative_tolerance);
@@ -61,6 +63,7 @@ pub fn floppy_modes(
     relative_tolerance: f64,
 ) -> Result<Mat<f64>, RigidityError> {
     params.validate()?;
+    ensure_small(net.rows(), net.dofs())?;
     let a = weighted_rigidity(net, params);
     let (singular_values, v) = singular_decomposition(a.as_ref(), true)?;
     let rank = count_above(&singular_values, relative_tolerance);
@@ -68,16 +71,23 @@ pub fn floppy_modes(
     Ok(v.subcols(rank, net.dofs() - rank).to_owned())
 }
 
-/// `[K^{1/2} G; S^{1/2}]` as a dense matrix.
+/// `[K^{1/2} G; S^{1/2}]` as a dense matrix, built contact by contact.
 fn weighted_rigidity(net: &Network, params: &CheckParams) -> Mat<f64> {
-    let g = rigidity_matrix(net).to_dense();
-    let k = contact_stiffness(net).to_dense();
-    let root_k = symmetric_root(k.as_ref());
-    let kg = &root_k * &g;
     let imp = Impedances::new(net, params);
+    let rows = net.model.rows_per_contact();
     let d = net.model.dofs_per_bead();
     let mut a = Mat::<f64>::zeros(net.rows() + imp.springs.len(), net.dofs());
-    a.as_mut().subrows_mut(0, net.rows()).copy_from(&kg);
+    for (k, c) in net.contacts.iter().enumerate() {
+        let local = LocalDofs::of(net, c);
+        let w = blocks::weighted_jacobian(c, net.model, local.width);
+        for (r, w_row) in w.iter().enumerate().take(rows) {
+            for (col, global) in local.global[..local.width].iter().enumerate() {
+                if let Some(g) = global {
+                    a[(k * rows + r, *g)] = w_row[col];
+                }
+            }
+        }
+    }
     for (r, s) in imp.springs.iter().enumerate() {
         for q in 0..d {
             a[(net.rows() + r, s.bead * d + q)] = s.stiffness.sqrt() * s.mode[q];
@@ -86,41 +96,12 @@ fn weighted_rigidity(net: &Network, params: &CheckParams) -> Mat<f64> {
     a
 }
 
-/// Square root of a symmetric positive semi-definite (block diagonal) matrix
-/// by eigendecomposition.
-fn symmetric_root(k: MatRef<'_, f64>) -> Mat<f64> {
-    if k.nrows() == 0 {
-        return Mat::zeros(0, 0);
-    }
-    let eig = k
-        .self_adjoint_eigen(faer::Side::Lower)
-        .expect("eigendecomposition of a small symmetric block converges");
-    let u = eig.U();
-    let s = eig.S();
-    let mut scaled = u.to_owned();
-    for j in 0..scaled.ncols() {
-        let root = s[j].max(0.0).sqrt();
-        for i in 0..scaled.nrows() {
-            scaled[(i, j)] *= root;
-        }
-    }
-    &scaled * u.transpose()
-}
-
 /// Singular values (largest first) and, if asked, the full V.
 fn singular_decomposition(
     a: MatRef<'_, f64>,
     want_v: bool,
 ) -> Result<(Vec<f64>, Option<Mat<f64>>), RigidityError> {
     let (m, n) = a.shape();
-    if m.max(n) > DENSE_LIMIT {
-        return Err(RigidityError::TooLargeForDense {
-            what: "SVD",
-            rows: m,
-            cols: n,
-            limit: DENSE_LIMIT,
-        });
-    }
     let size = m.min(n);
     let mut s = Diag::<f64>::zeros(size);
     let mut v = want_v.then(|| Mat::<f64>::zeros(n, n));
@@ -153,6 +134,19 @@ fn singular_decomposition(
     })?;
     let values: Vec<f64> = (0..size).map(|i| s[i]).collect();
     Ok((values, v))
+}
+
+/// Refuses matrices beyond [`DENSE_LIMIT`] before anything is allocated.
+fn ensure_small(rows: usize, cols: usize) -> Result<(), RigidityError> {
+    if rows.max(cols) > DENSE_LIMIT {
+        return Err(RigidityError::TooLargeForDense {
+            what: "SVD",
+            rows,
+            cols,
+            limit: DENSE_LIMIT,
+        });
+    }
+    Ok(())
 }
 
 /// Number of singular values above `tol · σ_max`.

@@ -26,6 +26,14 @@ pub enum RigidityError {
         /// Number of beads of the packing.
         n: usize,
     },
+    /// A contact index given to a selection is beyond the packing's contacts.
+    #[error("contact index {index} out of range: the packing has {total} contacts")]
+    ContactOutOfRange {
+        /// The offending index.
+        index: usize,
+        /// Number of contacts of the packing.
+        total: usize,
+    },
     /// A contact joins a bead to (an image of) itself.
     #[error("contact {contact} joins bead {bead} to itself")]
     SelfContact {

@@ -100,6 +100,20 @@ impl Selection {
         }
     }
 
+    /// Keeps only the contacts listed (indices into `Packing::contacts`, of
+    /// which there are `total`), e.g. the force-carrying backbone contacts
+    /// that `isopack-structure` lists.
+    pub fn keep_contacts(mut self, indices: &[usize], total: usize) -> Result<Self, RigidityError> {
+        let mut mask = vec![false; total];
+        for &index in indices {
+            *mask
+                .get_mut(index)
+                .ok_or(RigidityError::ContactOutOfRange { index, total })? = true;
+        }
+        self.contacts = Some(mask);
+        Ok(self)
+    }
+
     /// Every bead free, every contact kept, strains free.
     pub fn whole(n: usize, model: ContactModel) -> Self {
         Selection::backbone(&vec![true; n], model)
@@ -337,8 +351,14 @@ impl Network {
         self.contacts.iter().any(|c| c.i.is_none() || c.j.is_none())
     }
 
-    /// Names degree of freedom `index` of U in the packing's numbering.
-    pub fn dof(&self, index: usize) -> Dof {
+    /// Names degree of freedom `index` of U in the packing's numbering
+    /// (`None` beyond Nf).
+    pub fn dof(&self, index: usize) -> Option<Dof> {
+        (index < self.dofs()).then(|| self.name_dof(index))
+    }
+
+    /// [`Network::dof`] for an index known to be below Nf.
+    pub(crate) fn name_dof(&self, index: usize) -> Dof {
         let d = self.model.dofs_per_bead();
         let bead_dofs = self.free.len() * d;
         if index >= bead_dofs {

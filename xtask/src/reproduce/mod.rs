@@ -24,7 +24,7 @@ use table::{Column, RunInfo, StateResult};
 pub struct ReproduceArgs {
     /// Beads per sample (n = 4k³). The default fits a 2-core machine in
     /// about ten minutes.
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 1372)]
     n: usize,
     /// Samples per state.
     #[arg(long, default_value_t = 2)]
@@ -60,7 +60,11 @@ struct Sample {
 
 /// Runs the task.
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
-    let (n, samples) = if args.full { (4000, 5) } else { (args.n, args.samples) };
+    let (n, samples) = if args.full {
+        (4000, 5)
+    } else {
+        (args.n, args.samples)
+    };
     if fcc_edge_cells(n).is_none() {
         bail!("--n {n}: the FCC start needs n = 4k³ (108, 256, 500, 864, 1372, 2048, 2916, 4000, ...)");
     }
@@ -68,12 +72,15 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         bail!("--samples must be at least 1");
     }
     let states = parse_states(&args.states)?;
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
         .context("building the sample thread pool")?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
     let pipeline = Pipeline::new(args.out.join("cache"));
 
     let jobs: Vec<(State, usize)> = states
@@ -115,7 +122,10 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         n,
         samples,
         wall_seconds: wall,
-        kappas: states.iter().map(|s| (s.to_string(), s.material().kappa())).collect(),
+        kappas: states
+            .iter()
+            .map(|s| (s.to_string(), s.material().kappa()))
+            .collect(),
     };
     let results = collect(&finished);
     let mut md = table::markdown(&info, &results);
@@ -182,7 +192,11 @@ fn sample_lines(samples: &[Sample]) -> String {
                 kinetic_energy_per_bead,
             } = r.outcome
             {
-                let verdict = if equilibrium { "equilibrium" } else { "TIME LIMIT (not equilibrated)" };
+                let verdict = if equilibrium {
+                    "equilibrium"
+                } else {
+                    "TIME LIMIT (not equilibrated)"
+                };
                 out.push_str(&format!(
                     "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} |\n",
                     s.state, s.index
@@ -199,6 +213,9 @@ fn write_sample(out: &Path, s: &Sample) -> anyhow::Result<()> {
     isopack_io::write_lammps_dump(out.join(format!("{stem}.dump")), &s.packing, 0)?;
     isopack_io::write_lammps_contacts(out.join(format!("{stem}.contacts.dump")), &s.packing, 0)?;
     let json = serde_json::json!({"metrics": s.metrics, "steps": s.records});
-    isopack_io::write_text(out.join(format!("{stem}.json")), &serde_json::to_string_pretty(&json)?)?;
+    isopack_io::write_text(
+        out.join(format!("{stem}.json")),
+        &serde_json::to_string_pretty(&json)?,
+    )?;
     Ok(())
 }

@@ -98,7 +98,10 @@ impl Bar {
                 self.say(&msg, log);
             }
             Event::StepFinished { record, .. } => {
-                self.say(&format!("{} finished: {:?}", record.step.name(), record.outcome), true);
+                self.say(
+                    &format!("{} finished: {:?}", record.step.name(), record.outcome),
+                    true,
+                );
             }
         }
     }

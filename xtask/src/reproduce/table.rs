@@ -204,7 +204,13 @@ pub fn markdown(info: &RunInfo, states: &BTreeMap<String, StateResult>) -> Strin
             };
             let theirs = reference.map_or("—".into(), |r| fmt_ref(col, r));
             let delta = match (result.stat(col), reference) {
-                (Some(s), Some(Reference { value, err: Some(e) })) => {
+                (
+                    Some(s),
+                    Some(Reference {
+                        value,
+                        err: Some(e),
+                    }),
+                ) => {
                     format!("{:+.1}", (s.mean - value) / e)
                 }
                 _ => "—".into(),
@@ -239,7 +245,10 @@ pub fn json(info: &RunInfo, states: &BTreeMap<String, StateResult>) -> serde_jso
         let mut cols = serde_json::Map::new();
         for col in Column::ALL {
             if let Some(s) = result.stat(col) {
-                cols.insert(col.key().into(), serde_json::json!({"mean": s.mean, "std": s.std}));
+                cols.insert(
+                    col.key().into(),
+                    serde_json::json!({"mean": s.mean, "std": s.std}),
+                );
             }
         }
         out_states.insert(state.clone(), serde_json::Value::Object(cols));
@@ -278,7 +287,10 @@ mod tests {
             kappas: vec![("A".into(), 39000.0)],
         };
         let md = markdown(&info, &states);
-        assert!(md.contains("| A | Φ | 0.6370 ± 0.0003 | 0.6370 ± 0.0002 | +0.0 |"), "{md}");
+        assert!(
+            md.contains("| A | Φ | 0.6370 ± 0.0003 | 0.6370 ± 0.0002 | +0.0 |"),
+            "{md}"
+        );
         assert!(md.contains("| A | z* | not computed |"), "{md}");
         let js = json(&info, &states);
         assert!(js["states"]["A"]["phi"]["mean"].as_f64().is_some());

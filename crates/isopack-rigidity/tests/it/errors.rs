@@ -96,3 +96,21 @@ fn bad_check_parameters_are_named() {
         }
     }
 }
+
+#[test]
+fn dense_reference_refuses_large_networks() {
+    let p = crate::common::fcc_packing(7, 0.7405 * 1.003, true);
+    let net = crate::common::whole(&p);
+    assert!(matches!(
+        isopack_rigidity::dense_rank(&net, 1e-9),
+        Err(RigidityError::TooLargeForDense { rows: 24696, .. })
+    ));
+}
+
+#[test]
+fn contact_index_out_of_range_is_named() {
+    let err = Selection::whole(4, ContactModel::Frictional)
+        .keep_contacts(&[0, 7], 5)
+        .unwrap_err();
+    assert_eq!(err, RigidityError::ContactOutOfRange { index: 7, total: 5 });
+}

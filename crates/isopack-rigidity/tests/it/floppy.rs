@@ -93,7 +93,8 @@ fn failing_pivot_names_the_bead_without_contacts() {
     for j in 0..modes.ncols() {
         for k in 0..modes.nrows() {
             if modes[(k, j)].abs() > 1e-9 {
-                assert_eq!(net.dof(k).bead(), Some(7), "mode {j} moves {}", net.dof(k));
+                let dof = net.dof(k).unwrap();
+                assert_eq!(dof.bead(), Some(7), "mode {j} moves {dof}");
             }
         }
     }
@@ -148,6 +149,13 @@ fn symbolic_factorisation_is_reused_for_the_same_pattern() {
         &Selection::backbone(&mask, ContactModel::Frictional),
     )
     .unwrap();
+    assert_eq!(net.free_beads(), p.n() - 1);
+    assert_eq!(
+        net.contacts(),
+        p.contacts.len() - 12,
+        "bead 0's 12 contacts are dropped"
+    );
+    assert_eq!(net.dofs(), 6 * (p.n() - 1) + 3);
     assert!(!checker.check(&net).unwrap().symbolic_reused);
 }
 
@@ -177,8 +185,9 @@ fn fixed_cell_removes_the_strain_dofs() {
     let net = Network::new(&p, &law, &selection).unwrap();
     assert_eq!(net.dofs(), 3 * p.n());
     assert!(matches!(
-        net.dof(net.dofs() - 1),
+        net.dof(net.dofs() - 1).unwrap(),
         Dof::Translation { axis: 2, .. }
     ));
+    assert_eq!(net.dof(net.dofs()), None);
     assert!(RigidityChecker::default().check(&net).unwrap().is_rigid());
 }

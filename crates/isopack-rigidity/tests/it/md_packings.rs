@@ -82,6 +82,10 @@ fn frictional_md_backbone_has_only_divalent_mechanisms() {
     // k = 3 + (number of divalent beads): both kinds are always mechanisms.
     assert!(report.is_rigid(), "{:?}", report.verdict);
     let divalent = net.contact_counts().iter().filter(|&&z| z == 2).count();
+    assert!(
+        divalent > 0,
+        "the seeded sample has divalent beads (7 when written)"
+    );
     assert_eq!(report.impeded_rollings.len(), divalent);
     let counts = report.indeterminacy(&net).unwrap();
     assert_eq!(counts.mechanisms, 3 + divalent);

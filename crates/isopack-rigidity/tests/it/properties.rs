@@ -92,7 +92,7 @@ proptest! {
         } else {
             // The failing pivot's bead moves in some floppy mode.
             let isopack_rigidity::Verdict::Floppy { dof, .. } = report.verdict else { unreachable!() };
-            let index = (0..net.dofs()).find(|&k| net.dof(k) == dof).unwrap();
+            let index = (0..net.dofs()).find(|&k| net.dof(k) == Some(dof)).unwrap();
             let moved = (0..modes.ncols()).any(|j| modes[(index, j)].abs() > 1e-8);
             prop_assert!(moved, "{} is in no floppy mode", dof);
         }

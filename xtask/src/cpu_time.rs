@@ -1,0 +1,35 @@
+//! On-CPU time from Linux's schedstat, so that benchmarks on a shared
+//! machine count only the time the scheduler actually gave them.
+
+use anyhow::Context;
+
+/// On-CPU time of the calling thread, in seconds.
+pub fn thread_seconds() -> anyhow::Result<f64> {
+    Ok(schedstat_ns("/proc/thread-self/schedstat")? as f64 * 1e-9)
+}
+
+/// On-CPU time of every thread of this process, in seconds.
+pub fn process_seconds() -> anyhow::Result<f64> {
+    let mut ns = 0u64;
+    let tasks =
+        std::fs::read_dir("/proc/self/task").context("reading /proc/self/task (Linux only)")?;
+    for task in tasks {
+        // A thread may end between the listing and the read.
+        if let Ok(t) = schedstat_ns(task?.path().join("schedstat")) {
+            ns += t;
+        }
+    }
+    Ok(ns as f64 * 1e-9)
+}
+
+/// First field of a schedstat file: nanoseconds spent on a CPU.
+fn schedstat_ns(path: impl AsRef<std::path::Path>) -> anyhow::Result<u64> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading {} (Linux only)", path.display()))?;
+    text.split_whitespace()
+        .next()
+        .context("empty schedstat")?
+        .parse()
+        .with_context(|| format!("parsing {}", path.display()))
+}
