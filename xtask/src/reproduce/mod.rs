@@ -3,6 +3,7 @@
 //! beside the paper's values.
 
 mod progress;
+mod rigidity;
 mod table;
 
 use std::collections::BTreeMap;
@@ -17,6 +18,7 @@ use isopack_structure::NetworkMetrics;
 use rayon::prelude::*;
 
 use progress::Bars;
+use rigidity::RigiditySummary;
 use table::{Column, RunInfo, StateResult};
 
 /// Options of `reproduce-table-iv`.
@@ -56,6 +58,7 @@ struct Sample {
     packing: Packing,
     records: Vec<StepRecord>,
     metrics: NetworkMetrics,
+    rigidity: RigiditySummary,
 }
 
 /// Runs the task.
@@ -99,14 +102,17 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
                     .run(&procedure, seed, &mut |event| bar.event(&event))
                     .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
                 bar.finish();
-                let (_, metrics) = NetworkMetrics::of_packing(&packing)
+                let (backbone, metrics) = NetworkMetrics::of_packing(&packing)
                     .with_context(|| format!("metrics of state {state}, sample {index}"))?;
+                let rigidity = rigidity::check(&packing, &backbone)
+                    .with_context(|| format!("rigidity of state {state}, sample {index}"))?;
                 Ok(Sample {
                     state,
                     index,
                     packing,
                     records,
                     metrics,
+                    rigidity,
                 })
             })
             .collect()
@@ -177,10 +183,11 @@ fn collect(samples: &[Sample]) -> BTreeMap<String, StateResult> {
     out
 }
 
-/// One line per sample: how its MD stage ended, so a sample stopped by the
-/// time limit is never silently counted as equilibrated.
+/// One line per sample: how its MD stage ended and what the rigidity check
+/// says, so a sample stopped by the time limit or with a floppy backbone is
+/// never silently counted.
 fn sample_lines(samples: &[Sample]) -> String {
-    let mut out = String::from("\n| sample | MD outcome | τ | steps | max force | stress error | Ek per bead |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut out = String::from("\n| sample | MD outcome | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for s in samples {
         for r in &s.records {
             if let StepOutcome::Md {
@@ -197,9 +204,17 @@ fn sample_lines(samples: &[Sample]) -> String {
                 } else {
                     "TIME LIMIT (not equilibrated)"
                 };
+                let r = &s.rigidity;
+                let rigid = match (r.rigid, r.failing_bead) {
+                    (true, _) => "rigid".to_string(),
+                    (false, Some(b)) => format!("FLOPPY (bead {b})"),
+                    (false, None) => "FLOPPY".to_string(),
+                };
+                let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
+                let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
                 out.push_str(&format!(
-                    "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} |\n",
-                    s.state, s.index
+                    "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
+                    s.state, s.index, opt(r.k), opt(r.h), optf(r.h_per_dof), optf(r.z0)
                 ));
             }
         }
@@ -212,7 +227,8 @@ fn write_sample(out: &Path, s: &Sample) -> anyhow::Result<()> {
     let stem = format!("{}-{}", s.state, s.index);
     isopack_io::write_lammps_dump(out.join(format!("{stem}.dump")), &s.packing, 0)?;
     isopack_io::write_lammps_contacts(out.join(format!("{stem}.contacts.dump")), &s.packing, 0)?;
-    let json = serde_json::json!({"metrics": s.metrics, "steps": s.records});
+    let json =
+        serde_json::json!({"metrics": s.metrics, "rigidity": s.rigidity, "steps": s.records});
     isopack_io::write_text(
         out.join(format!("{stem}.json")),
         &serde_json::to_string_pretty(&json)?,
