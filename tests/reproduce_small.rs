@@ -8,7 +8,8 @@
 use isopack::contact::HertzMindlin;
 use isopack::prep::{Pipeline, Procedure, State, StepOutcome};
 use isopack::rigidity::{
-    equilibrium_residual, CheckParams, ContactModel, Indeterminacy, Network, RigidityChecker, Selection,
+    equilibrium_residual, CheckParams, ContactModel, Indeterminacy, Network, RigidityChecker,
+    Selection,
 };
 use isopack::structure::NetworkMetrics;
 use isopack::types::{DVec3, Packing};
@@ -22,11 +23,20 @@ fn prepare(state: State) -> Prepared {
     let dir = std::env::temp_dir().join(format!("isopack-e2e-{state}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let procedure = Procedure::for_state(state, 256, 3000.0).unwrap();
-    let (packing, records) = Pipeline::new(&dir).run(&procedure, 11, &mut |_| {}).unwrap();
+    let (packing, records) = Pipeline::new(&dir)
+        .run(&procedure, 11, &mut |_| {})
+        .unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     match records.last().unwrap().outcome {
-        StepOutcome::Md { equilibrium, duration, .. } => {
-            assert!(equilibrium, "state {state} did not equilibrate in {duration} τ")
+        StepOutcome::Md {
+            equilibrium,
+            duration,
+            ..
+        } => {
+            assert!(
+                equilibrium,
+                "state {state} did not equilibrate in {duration} τ"
+            )
         }
         ref other => panic!("last step of {state} is not MD: {other:?}"),
     }
@@ -37,11 +47,19 @@ fn prepare(state: State) -> Prepared {
         .keep_contacts(&backbone.contacts, packing.contacts.len())
         .unwrap();
     let net = Network::new(&packing, &law, &selection).unwrap();
-    let report = RigidityChecker::new(CheckParams::default()).unwrap().check(&net).unwrap();
-    report.require_rigid().unwrap_or_else(|e| panic!("state {state}: backbone is floppy: {e}"));
+    let report = RigidityChecker::new(CheckParams::default())
+        .unwrap()
+        .check(&net)
+        .unwrap();
+    report
+        .require_rigid()
+        .unwrap_or_else(|e| panic!("state {state}: backbone is floppy: {e}"));
     let counts = report.indeterminacy(&net).unwrap();
     // Eq. 19 on the backbone: N_f + h = rows + k.
-    assert_eq!(counts.dofs + counts.self_stresses, report.rows + counts.mechanisms);
+    assert_eq!(
+        counts.dofs + counts.self_stresses,
+        report.rows + counts.mechanisms
+    );
     Prepared { metrics, counts }
 }
 
@@ -54,7 +72,11 @@ fn check_equilibrium_independently(packing: &Packing) {
     let residual = equilibrium_residual(&net, DVec3::ONE);
     let (bead, force) = residual.max_force().unwrap();
     assert!(force < 1e-4, "bead {bead} carries a net force {force}");
-    assert!(residual.stress_error() < 1e-4, "stress error {}", residual.stress_error());
+    assert!(
+        residual.stress_error() < 1e-4,
+        "stress error {}",
+        residual.stress_error()
+    );
 }
 
 #[test]
@@ -62,7 +84,11 @@ fn state_a_is_dense_isostatic_and_rigid() {
     let Prepared { metrics: m, counts } = prepare(State::A);
     let z_star = m.z_star.unwrap();
     assert!(z_star > 5.9 && z_star < 6.3, "z* = {z_star}");
-    assert!(m.solid_fraction > 0.62 && m.solid_fraction < 0.65, "Φ = {}", m.solid_fraction);
+    assert!(
+        m.solid_fraction > 0.62 && m.solid_fraction < 0.65,
+        "Φ = {}",
+        m.solid_fraction
+    );
     assert_eq!(m.x2, 0.0, "no divalent bead without friction");
     assert!(m.x0 < 0.06, "x0 = {}", m.x0);
     // Isostatic up to a handful of extra contacts (Sec. III E 3).
@@ -74,11 +100,23 @@ fn state_d_is_loose_hyperstatic_and_rigid_but_for_rollings() {
     let Prepared { metrics: m, counts } = prepare(State::D);
     let z_star = m.z_star.unwrap();
     assert!(z_star < 5.0 && z_star > 4.0, "z* = {z_star}");
-    assert!(m.solid_fraction < 0.61 && m.solid_fraction > 0.57, "Φ = {}", m.solid_fraction);
+    assert!(
+        m.solid_fraction < 0.61 && m.solid_fraction > 0.57,
+        "Φ = {}",
+        m.solid_fraction
+    );
     assert!(m.x0 > 0.03, "friction leaves many rattlers, x0 = {}", m.x0);
     let m1 = m.forces.m1.unwrap();
     assert!(m1 > 0.05 && m1 < 0.3, "friction is mobilised, M1 = {m1}");
     // Sec. IV D 3: h/N*_f = 0.141 and z0 = 3.54 at n = 4000.
-    assert!(counts.h_per_dof() > 0.08 && counts.h_per_dof() < 0.2, "h/N*_f = {}", counts.h_per_dof());
-    assert!(counts.z0() > 3.3 && counts.z0() < 3.8, "z0 = {}", counts.z0());
+    assert!(
+        counts.h_per_dof() > 0.08 && counts.h_per_dof() < 0.2,
+        "h/N*_f = {}",
+        counts.h_per_dof()
+    );
+    assert!(
+        counts.z0() > 3.3 && counts.z0() < 3.8,
+        "z0 = {}",
+        counts.z0()
+    );
 }
