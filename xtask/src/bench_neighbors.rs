@@ -8,8 +8,6 @@
 //! scheduler gives to other processes on this shared machine does not
 //! count; `wall_us_min` is the fastest single wall-clock repetition.
 
-use std::time::Instant;
-
 use anyhow::Context;
 use isopack_core::{Cell, DVec3};
 use isopack_neighbors::VerletList;
@@ -57,19 +55,9 @@ fn print_line(name: &str, phi: f64, repeats: usize, (cpu, wall_min): (f64, f64),
 }
 
 /// Mean on-CPU time and fastest wall time of `op`, in microseconds.
-fn time_us(
-    repeats: usize,
-    mut op: impl FnMut() -> anyhow::Result<()>,
-) -> anyhow::Result<(f64, f64)> {
-    let mut wall_min = f64::INFINITY;
-    let cpu_start = crate::cpu_time::thread_seconds()?;
-    for _ in 0..repeats {
-        let start = Instant::now();
-        op()?;
-        wall_min = wall_min.min(start.elapsed().as_secs_f64() * 1e6);
-    }
-    let cpu_us = (crate::cpu_time::thread_seconds()? - cpu_start) * 1e6 / repeats as f64;
-    Ok((cpu_us, wall_min))
+fn time_us(repeats: usize, op: impl FnMut() -> anyhow::Result<()>) -> anyhow::Result<(f64, f64)> {
+    let (cpu, wall) = crate::cpu_time::time_repeated(repeats, op)?;
+    Ok((cpu * 1e6, wall * 1e6))
 }
 
 /// `n` positions uniform in the unit cube from SplitMix64 (Steele et al.

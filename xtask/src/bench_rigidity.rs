@@ -11,8 +11,6 @@
 //! repetitions, so that the other jobs of this shared machine do not count;
 //! the fastest wall time is printed beside it (`*_wall_ms`).
 
-use std::time::Instant;
-
 use isopack_core::{Friction, Material};
 use isopack_rigidity::{
     constitutive_stiffness, diluted_fcc, ContactModel, DilutedFcc, Network, RigidityChecker,
@@ -66,14 +64,7 @@ pub fn run() -> anyhow::Result<()> {
 }
 
 /// On-CPU time per call and fastest wall time of `op`, in milliseconds.
-fn time_ms(mut op: impl FnMut() -> anyhow::Result<()>) -> anyhow::Result<(f64, f64)> {
-    let mut wall_min = f64::INFINITY;
-    let cpu_start = crate::cpu_time::thread_seconds()?;
-    for _ in 0..REPEATS {
-        let start = Instant::now();
-        op()?;
-        wall_min = wall_min.min(start.elapsed().as_secs_f64() * 1e3);
-    }
-    let cpu_ms = (crate::cpu_time::thread_seconds()? - cpu_start) * 1e3 / REPEATS as f64;
-    Ok((cpu_ms, wall_min))
+fn time_ms(op: impl FnMut() -> anyhow::Result<()>) -> anyhow::Result<(f64, f64)> {
+    let (cpu, wall) = crate::cpu_time::time_repeated(REPEATS, op)?;
+    Ok((cpu * 1e3, wall * 1e3))
 }

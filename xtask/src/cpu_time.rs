@@ -33,3 +33,20 @@ fn schedstat_ns(path: impl AsRef<std::path::Path>) -> anyhow::Result<u64> {
         .parse()
         .with_context(|| format!("parsing {}", path.display()))
 }
+
+/// Runs `op` `repeats` times on this thread; returns the mean on-CPU time
+/// per call and the fastest wall time of one call, both in seconds.
+pub fn time_repeated(
+    repeats: usize,
+    mut op: impl FnMut() -> anyhow::Result<()>,
+) -> anyhow::Result<(f64, f64)> {
+    let mut wall_min = f64::INFINITY;
+    let cpu_start = thread_seconds()?;
+    for _ in 0..repeats {
+        let start = std::time::Instant::now();
+        op()?;
+        wall_min = wall_min.min(start.elapsed().as_secs_f64());
+    }
+    let cpu = (thread_seconds()? - cpu_start) / repeats.max(1) as f64;
+    Ok((cpu, wall_min))
+}
