@@ -20,7 +20,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build the A, B, C, D states of Agnolin & Roux (2007) and print Table IV.
+    /// Build the states of Agnolin & Roux (2007) (A and D so far) and print Table IV beside the paper.
     ReproduceTableIv(reproduce::ReproduceArgs),
     /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity).
     Bench {
