@@ -2,6 +2,8 @@ use glam::DVec3;
 use isopack_core::{Friction, Material};
 use serde::{Deserialize, Serialize};
 
+use crate::lanes::{ForceLanes, HistoryLanes, KinematicsLanes};
+
 /// Hertz–Mindlin law with Coulomb friction, Walton rescaling and normal
 /// viscous damping, for equal beads (a = 1, m = 1). See the crate docs for the
 /// order in which the slots are evaluated.
@@ -103,7 +105,7 @@ impl HertzMindlin {
     /// Normal stiffness K_N(h) = dN/dh = (Ẽ√a/2) h^{1/2} (eq. 2).
     ///
     /// 0 for h ≤ 0; a NaN deflection gives NaN (`f64::max` would hide it).
-    #[inline]
+    #[inline(always)]
     pub fn normal_stiffness(&self, h: f64) -> f64 {
         if h <= 0.0 {
             return 0.0;
@@ -127,8 +129,8 @@ impl HertzMindlin {
     }
 
     /// α = ζ √(2 m K_N) from K_N (m = 1).
-    #[inline]
-    fn damping_from_stiffness(&self, normal_stiffness: f64) -> f64 {
+    #[inline(always)]
+    pub(crate) fn damping_from_stiffness(&self, normal_stiffness: f64) -> f64 {
         self.zeta * (2.0 * normal_stiffness).sqrt()
     }
 
@@ -152,135 +154,34 @@ impl HertzMindlin {
     }
 
     /// Advances one contact by one step: returns its forces and updates
-    /// `history` (see the crate docs for the order of the slots).
+    /// `history` (see the crate docs for the order of the slots): the lane
+    /// code of [`HertzMindlin::update_lanes`] on a single lane.
     ///
     /// A contact with `overlap ≤ 0` carries no force and its tangential
     /// history is cleared.
     #[inline]
     pub fn update(&self, k: &ContactKinematics, history: &mut ContactHistory) -> ContactForce {
-        let h = k.overlap;
-        if h <= 0.0 {
-            *history = ContactHistory::new(k.normal);
-            return ContactForce {
-                normal: 0.0,
-                elastic_normal: 0.0,
-                tangential: DVec3::ZERO,
-                sliding: false,
-            };
-        }
-        // One square root serves N, K_N, K_T (eqs. 1–3); α needs h^{1/4}.
-        let normal_stiffness = self.normal_stiffness(h);
-        let elastic_normal = force_from_stiffness(normal_stiffness, h);
-        let tangential_stiffness = self.tangential_ratio * normal_stiffness;
-        let (tangential, sliding) =
-            self.tangential_force(k, history, elastic_normal, tangential_stiffness);
-        *history = ContactHistory {
-            tangential,
-            normal: k.normal,
-            overlap: h,
-        };
-        let viscous = self.damping_from_stiffness(normal_stiffness) * k.overlap_rate;
-        ContactForce {
-            normal: repulsive_part(elastic_normal + viscous),
-            elastic_normal,
-            tangential,
-            sliding,
-        }
+        let mut lanes = HistoryLanes::<1>::default();
+        lanes.set(0, history);
+        let mut kinematics = KinematicsLanes::<1>::default();
+        kinematics.set(0, k);
+        let mut out = ForceLanes::<1>::default();
+        self.update_lanes(&kinematics, &mut lanes, &mut out);
+        *history = lanes.get(0);
+        out.get(0)
     }
 
-    /// Slots 2–5: transport, Walton rescaling, increment, Coulomb.
-    #[inline]
-    fn tangential_force(
-        &self,
-        k: &ContactKinematics,
-        history: &ContactHistory,
-        elastic_normal: f64,
-        tangential_stiffness: f64,
-    ) -> (DVec3, bool) {
-        if !self.friction.is_frictional() {
-            return (DVec3::ZERO, false);
-        }
-        let mut t = transport(history.tangential, history.normal, k.normal, k.pivot_angle);
-        if k.overlap < history.overlap {
-            // K_T ∝ h^{1/2}: K_T(N − ΔN)/K_T(N) = (h_new/h_old)^{1/2} < 1.
-            t *= (k.overlap / history.overlap).sqrt();
-        }
-        let slip_t = k.slip - k.slip.dot(k.normal) * k.normal;
-        t += tangential_stiffness * slip_t;
-        match self.friction {
-            Friction::Coulomb(mu) => {
-                let limit = mu * elastic_normal;
-                let mag2 = t.length_squared();
-                if mag2 > limit * limit {
-                    (t * (limit / mag2.sqrt()), true)
-                } else {
-                    (t, false)
-                }
-            }
-            _ => (t, false),
-        }
+    /// K_T / K_N.
+    pub(crate) fn tangential_ratio(&self) -> f64 {
+        self.tangential_ratio
     }
 }
 
 /// Hertz: N = (Ẽ√a/3) h^{3/2} = (2/3) K_N h, so N reuses K_N's square root.
-#[inline]
-fn force_from_stiffness(normal_stiffness: f64, h: f64) -> f64 {
+#[inline(always)]
+pub(crate) fn force_from_stiffness(normal_stiffness: f64, h: f64) -> f64 {
     2.0 / 3.0 * normal_stiffness * h
 }
 
-/// Clamps a total normal force at zero (contacts never attract) but lets a
-/// NaN through, so the caller's finiteness check sees it; `f64::max(NaN, 0)`
-/// would return 0 and hide a NaN deflection rate.
-fn repulsive_part(total: f64) -> f64 {
-    if total < 0.0 {
-        0.0
-    } else {
-        total
-    }
-}
-
-/// Carries a tangential vector `t` (orthogonal to `n_old`) along with the
-/// contact: the minimal rotation taking `n_old` to `n_new` (rolling, B4),
-/// then a rotation by `pivot` about `n_new` (pivoting, B5). Rotations keep
-/// ‖t‖; the round-off normal component is removed and the magnitude restored.
-#[inline]
-fn transport(t: DVec3, n_old: DVec3, n_new: DVec3, pivot: f64) -> DVec3 {
-    let mag2 = t.length_squared();
-    if mag2 == 0.0 {
-        return t;
-    }
-    let axis = n_old.cross(n_new);
-    let c = n_old.dot(n_new);
-    // Rodrigues for the rotation mapping n_old onto n_new; at c → −1 the
-    // normal flipped, which no physical step does: keep t as it is.
-    let rolled = if c > -1.0 + 1e-12 {
-        t * c + axis.cross(t) + axis * (axis.dot(t) / (1.0 + c))
-    } else {
-        t
-    };
-    let rolled = rolled - rolled.dot(n_new) * n_new;
-    // Rodrigues about n_new for a vector already orthogonal to it.
-    let (sin, cos) = small_angle_sin_cos(pivot);
-    let pivoted = rolled * cos + n_new.cross(rolled) * sin;
-    let len2 = pivoted.length_squared();
-    if len2 == 0.0 {
-        DVec3::ZERO
-    } else {
-        pivoted * (mag2 / len2).sqrt()
-    }
-}
-
-/// sin and cos of a pivot angle. Per-step pivots are tiny; below 1e-3 rad
-/// the series to x⁵ and x⁴ is exact in f64 (next terms < 1e-21 relative)
-/// and much cheaper than the library call.
-fn small_angle_sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() < 1e-3 {
-        let x2 = x * x;
-        (
-            x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)),
-            1.0 - x2 / 2.0 * (1.0 - x2 / 12.0),
-        )
-    } else {
-        x.sin_cos()
-    }
-}
+/// Pivot angles below this (in radians) take the sin/cos series.
+pub(crate) const PIVOT_SERIES_LIMIT: f64 = 1e-3;

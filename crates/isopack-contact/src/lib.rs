@@ -4,7 +4,12 @@
 //!
 //! What it does: given one contact's kinematics over a time step and its
 //! stored history, [`HertzMindlin::update`] returns the new forces and
-//! updates the history. Slots are evaluated in a fixed order:
+//! updates the history; [`HertzMindlin::update_lanes`] does the same for
+//! [`LANES`] contacts at once, stored as structures of arrays
+//! ([`KinematicsLanes`], [`HistoryLanes`], [`ForceLanes`]) and computed
+//! without data-dependent branches, so that the compiler vectorises it (the
+//! MD contact loop uses it). `update` is that code on one lane: both give the
+//! same bits. Slots are evaluated in a fixed order:
 //!
 //! 1. normal elasticity, Hertz (eqs. 1–2): `N = (Ẽ√a/3) h^{3/2}`,
 //!    `K_N = (Ẽ√a/2) h^{1/2}`;
@@ -27,6 +32,8 @@
 //! What it does not: it knows nothing of bead storage, neighbour lists or
 //! time integration; the caller computes the kinematics.
 
+mod lanes;
 mod law;
 
+pub use lanes::{ForceLanes, HistoryLanes, KinematicsLanes, LANES};
 pub use law::{ContactForce, ContactHistory, ContactKinematics, HertzMindlin};

@@ -4,7 +4,7 @@
 //!
 //! What it does: [`Md`] integrates equal beads (a = 1, m = 1, moment of
 //! inertia m a²/10) with contacts evaluated by
-//! [`isopack_contact::HertzMindlin::update`], in a cell whose lengths L_α
+//! [`isopack_contact::HertzMindlin::update_lanes`], in a cell whose lengths L_α
 //! follow the stress-control equation of motion:
 //!
 //! - beads, eq. 6 without the Parrinello–Rahman L̇ term (as in the paper):
@@ -28,6 +28,12 @@
 //! With ζ = 0, µ = 0 and a fixed cell it is symplectic: energy (kinetic +
 //! eq. 24 elastic) is conserved up to O(dt²) fluctuations without drift, and
 //! momentum to round-off (pair forces are applied as exact opposites).
+//!
+//! The contact loop finds the touching pairs of the Verlet list, then
+//! evaluates them 16 at a time with `HertzMindlin::update_lanes`. On
+//! processors with AVX-512F (detected at run time) that loop is recompiled
+//! with AVX-512 enabled, the only `unsafe` in the crate; the portable and the
+//! AVX-512 builds give the same bits (a test checks it).
 //!
 //! Tangential histories live in flat arrays parallel to the Verlet list and
 //! are carried over rebuilds in linear time; a history is dropped only when

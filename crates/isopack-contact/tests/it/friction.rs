@@ -10,12 +10,12 @@ use proptest::prelude::*;
 /// A contact as stored after some earlier step, with a tangential force of
 /// up to `t_scale` µN(h_old) (beyond the cone when `t_scale` > 1).
 #[derive(Debug, Clone)]
-struct Case {
-    history: ContactHistory,
-    kinematics: ContactKinematics,
+pub struct Case {
+    pub history: ContactHistory,
+    pub kinematics: ContactKinematics,
 }
 
-fn case(t_scale: f64, max_slip: f64) -> impl Strategy<Value = Case> {
+pub fn case(t_scale: f64, max_slip: f64) -> impl Strategy<Value = Case> {
     (
         unit_vector(),
         unit_vector(),

@@ -6,6 +6,7 @@ mod collision;
 mod common;
 mod energy;
 mod friction;
+mod lanes;
 mod newton;
 mod normal;
 mod objectivity;

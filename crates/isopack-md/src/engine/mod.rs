@@ -384,7 +384,7 @@ impl Md {
         let pairs = self.neighbors.pairs();
         self.store.restore(pairs);
         let per_chunk = pairs.len().div_ceil(self.acc.len());
-        self.acc.iter_mut().for_each(|a| a.reserve(per_chunk));
+        self.acc.iter_mut().for_each(|a| a.relisted(per_chunk));
         Ok(())
     }
 
