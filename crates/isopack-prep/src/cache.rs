@@ -1,8 +1,15 @@
 use serde::Serialize;
 
-/// Cache key of a step: FNV-1a (64 bit) over the parent's key, the sample
-/// seed and the step's JSON encoding. The chain of keys makes a step's output
-/// a function of everything that produced it.
+/// Revision of the engines' numerics, part of every first step's key: bump it
+/// with any change that alters the bits a step produces, so that snapshots
+/// cached by older code are not mixed with new ones. Revision 2: the contact
+/// law evaluated in lanes (transport by two reflections).
+const ENGINE_REVISION: u32 = 2;
+
+/// Cache key of a step: FNV-1a (64 bit) over the parent's key (for the first
+/// step, [`ENGINE_REVISION`]), the sample seed and the step's JSON encoding.
+/// The chain of keys makes a step's output a function of everything that
+/// produced it.
 pub fn step_key(
     parent: Option<u64>,
     seed: u64,
@@ -12,7 +19,10 @@ pub fn step_key(
     let mut h = Fnv1a::new();
     match parent {
         Some(p) => h.write(&p.to_le_bytes()),
-        None => h.write(b"root"),
+        None => {
+            h.write(b"root");
+            h.write(&ENGINE_REVISION.to_le_bytes());
+        }
     }
     h.write(&seed.to_le_bytes());
     h.write(json.as_bytes());
