@@ -25,11 +25,8 @@ const EVENTS_PER_BUCKET: f64 = 2.0;
 /// One pending event time per bead, ordered.
 #[derive(Debug, Clone)]
 pub struct Calendar {
-    time: Vec<f64>,
-    /// `IN_HEAP`, `IN_OVERFLOW` or the bucket slot holding each bead.
-    location: Vec<u32>,
-    next: Vec<u32>,
-    prev: Vec<u32>,
+    /// Per bead, together: an update touches one cache line per bead.
+    entries: Vec<Entry>,
     /// Head of each bucket list (`M` of them).
     heads: Vec<u32>,
     overflow: u32,
@@ -37,8 +34,6 @@ pub struct Calendar {
     in_lists: usize,
     /// Heap of `(time, bead)` of the current bucket.
     heap: Vec<(f64, u32)>,
-    /// Position of each heap bead in `heap`.
-    slot: Vec<u32>,
     origin: f64,
     inv_width: f64,
     /// Absolute number of the current bucket.
@@ -47,19 +42,37 @@ pub struct Calendar {
     redistribute_at: u64,
 }
 
+/// A bead's event time and where it is held.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    time: f64,
+    /// `IN_HEAP`, `IN_OVERFLOW` or the bucket slot holding the bead.
+    location: u32,
+    /// Neighbours in its bucket or overflow list.
+    next: u32,
+    prev: u32,
+    /// Position in `heap` while in the heap.
+    slot: u32,
+}
+
 impl Calendar {
     /// A calendar for `n` beads, every event at `+∞`.
     pub fn new(n: usize) -> Self {
         let mut c = Calendar {
-            time: vec![f64::INFINITY; n],
-            location: vec![IN_OVERFLOW; n],
-            next: vec![NONE; n],
-            prev: vec![NONE; n],
+            entries: vec![
+                Entry {
+                    time: f64::INFINITY,
+                    location: IN_OVERFLOW,
+                    next: NONE,
+                    prev: NONE,
+                    slot: 0,
+                };
+                n
+            ],
             heads: vec![NONE; (BUCKETS_PER_BEAD * n).next_power_of_two()],
             overflow: NONE,
             in_lists: 0,
             heap: Vec::with_capacity(n),
-            slot: vec![0; n],
             origin: 0.0,
             inv_width: 1.0,
             current: 0,
@@ -128,7 +141,7 @@ impl Calendar {
 
     #[inline]
     fn insert(&mut self, bead: usize, t: f64) {
-        self.time[bead] = t;
+        self.entries[bead].time = t;
         let k = self.bucket_of(t);
         if k <= self.current {
             self.heap_push(bead, t);
@@ -147,31 +160,31 @@ impl Calendar {
 
     #[inline]
     fn link(&mut self, bead: usize, head: u32, location: u32) {
-        self.next[bead] = head;
-        self.prev[bead] = NONE;
+        self.entries[bead].next = head;
+        self.entries[bead].prev = NONE;
         if head != NONE {
-            self.prev[head as usize] = bead as u32;
+            self.entries[head as usize].prev = bead as u32;
         }
-        self.location[bead] = location;
+        self.entries[bead].location = location;
     }
 
     #[inline]
     fn remove(&mut self, bead: usize) {
-        let loc = self.location[bead];
+        let loc = self.entries[bead].location;
         if loc == IN_HEAP {
             self.heap_remove(bead);
             return;
         }
-        let (p, nx) = (self.prev[bead], self.next[bead]);
+        let (p, nx) = (self.entries[bead].prev, self.entries[bead].next);
         if p != NONE {
-            self.next[p as usize] = nx;
+            self.entries[p as usize].next = nx;
         } else if loc == IN_OVERFLOW {
             self.overflow = nx;
         } else {
             self.heads[loc as usize] = nx;
         }
         if nx != NONE {
-            self.prev[nx as usize] = p;
+            self.entries[nx as usize].prev = p;
         }
         if loc != IN_OVERFLOW {
             self.in_lists -= 1;
@@ -182,9 +195,9 @@ impl Calendar {
         let s = (self.current as usize) & (self.heads.len() - 1);
         let mut b = std::mem::replace(&mut self.heads[s], NONE);
         while b != NONE {
-            let nx = self.next[b as usize];
+            let nx = self.entries[b as usize].next;
             self.in_lists -= 1;
-            self.heap_push(b as usize, self.time[b as usize]);
+            self.heap_push(b as usize, self.entries[b as usize].time);
             b = nx;
         }
     }
@@ -194,8 +207,8 @@ impl Calendar {
         self.redistribute_at = self.current + self.heads.len() as u64;
         let mut b = std::mem::replace(&mut self.overflow, NONE);
         while b != NONE {
-            let nx = self.next[b as usize];
-            self.insert(b as usize, self.time[b as usize]);
+            let nx = self.entries[b as usize].next;
+            self.insert(b as usize, self.entries[b as usize].time);
             b = nx;
         }
     }
@@ -206,8 +219,8 @@ impl Calendar {
         let mut earliest = f64::INFINITY;
         let mut b = self.overflow;
         while b != NONE {
-            earliest = earliest.min(self.time[b as usize]);
-            b = self.next[b as usize];
+            earliest = earliest.min(self.entries[b as usize].time);
+            b = self.entries[b as usize].next;
         }
         if earliest == f64::INFINITY {
             return false;
@@ -223,18 +236,18 @@ impl Calendar {
     }
 
     fn heap_push(&mut self, bead: usize, t: f64) {
-        self.location[bead] = IN_HEAP;
+        self.entries[bead].location = IN_HEAP;
         self.heap.push((t, bead as u32));
         self.sift_up(self.heap.len() - 1);
     }
 
     fn heap_remove(&mut self, bead: usize) {
-        let at = self.slot[bead] as usize;
+        let at = self.entries[bead].slot as usize;
         let last = self.heap.len() - 1;
         self.heap.swap(at, last);
         self.heap.pop();
         if at < last {
-            self.slot[self.heap[at].1 as usize] = at as u32;
+            self.entries[self.heap[at].1 as usize].slot = at as u32;
             self.sift_up(at);
             self.sift_down(at);
         }
@@ -249,11 +262,11 @@ impl Calendar {
                 break;
             }
             self.heap[at] = p;
-            self.slot[p.1 as usize] = at as u32;
+            self.entries[p.1 as usize].slot = at as u32;
             at = parent;
         }
         self.heap[at] = entry;
-        self.slot[entry.1 as usize] = at as u32;
+        self.entries[entry.1 as usize].slot = at as u32;
     }
 
     fn sift_down(&mut self, mut at: usize) {
@@ -275,11 +288,11 @@ impl Calendar {
                 break;
             }
             self.heap[at] = c;
-            self.slot[c.1 as usize] = at as u32;
+            self.entries[c.1 as usize].slot = at as u32;
             at = child;
         }
         self.heap[at] = entry;
-        self.slot[entry.1 as usize] = at as u32;
+        self.entries[entry.1 as usize].slot = at as u32;
     }
 }
 

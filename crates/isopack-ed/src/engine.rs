@@ -4,20 +4,29 @@
 //! Invariant: every bead's scheduled event is no later than its next real
 //! event. A bead's event is re-predicted whenever its own velocity changes;
 //! an event whose partner has collided since the prediction is detected by
-//! the partner's collision counter and re-predicted when it comes up.
+//! the partner's collision counter when it comes up, and replaced by the
+//! runner-up of the same prediction (re-predicted only if that one was used
+//! already). The runner-up is a valid schedule even if its own partner has
+//! collided too: every pair of the bead whose partner has changed velocity
+//! since is covered by the partner's own (later) prediction, and the pairs
+//! and shell exit left unchanged are no earlier than the runner-up. A stale
+//! runner-up is caught like any event when it comes up.
 
 use glam::DVec3;
 use isopack_core::{Cell, ParamError};
 
 use crate::calendar::Calendar;
 use crate::neighbours::Neighbours;
+use crate::pairs::{PairColumns, CHUNK};
 use crate::periodic::PeriodicBox;
-use crate::predict::{collision_impulse, pair_collision_within, shell_exit_delay};
+use crate::predict::{collision_impulse, shell_exit_delay};
 use crate::velocities::{maxwell_boltzmann, Thermal};
 use crate::{EdError, EdState};
 
 /// Partner value of a shell-exit event.
 const SHELL: u32 = u32::MAX;
+/// Partner value of a runner-up that is not known (already used).
+const UNKNOWN: u32 = u32::MAX - 1;
 /// Shell radius δ in diameters: the neighbour reach is σ + 2δ = 1.5σ.
 const SHELL_FRACTION: f64 = 0.25;
 /// Smallest usable shell (in diameters) when the cell forces a thinner one.
@@ -37,13 +46,57 @@ struct Bead {
     collisions: u64,
 }
 
-/// What a bead's scheduled event is.
+/// A predicted event of one bead.
 #[derive(Debug, Clone, Copy)]
 struct Event {
-    /// The partner bead, or `SHELL`.
+    time: f64,
+    /// The partner bead, `SHELL` or `UNKNOWN`.
     partner: u32,
     /// The partner's collision count when the event was predicted.
     partner_collisions: u64,
+}
+
+impl Event {
+    const UNKNOWN: Event = Event {
+        time: f64::INFINITY,
+        partner: UNKNOWN,
+        partner_collisions: 0,
+    };
+}
+
+/// A bead's scheduled event and the runner-up of the same prediction.
+#[derive(Debug, Clone, Copy)]
+struct Plan {
+    first: Event,
+    runner_up: Event,
+}
+
+/// The two smallest delays offered so far with their list positions
+/// (`SHELL` for the shell exit, `UNKNOWN` for none); ties keep the first.
+struct TwoEarliest {
+    first: (f64, u32),
+    runner_up: (f64, u32),
+}
+
+impl TwoEarliest {
+    fn new(shell_exit: f64) -> Self {
+        TwoEarliest {
+            first: (shell_exit, SHELL),
+            runner_up: (f64::INFINITY, UNKNOWN),
+        }
+    }
+
+    #[inline]
+    fn offer(&mut self, delay: f64, at: u32) {
+        if delay < self.runner_up.0 {
+            if delay < self.first.0 {
+                self.runner_up = self.first;
+                self.first = (delay, at);
+            } else {
+                self.runner_up = (delay, at);
+            }
+        }
+    }
 }
 
 /// Why [`HardSpheres::run`] returned.
@@ -76,9 +129,11 @@ pub struct HardSpheres {
     cell: Cell,
     pbox: PeriodicBox,
     beads: Vec<Bead>,
-    events: Vec<Event>,
+    plans: Vec<Plan>,
     calendar: Calendar,
     neighbours: Neighbours,
+    /// Scratch columns of the pairs being predicted.
+    pairs: Box<PairColumns>,
     /// Shell radius δ and the diameter σ₀ at which the lists were built.
     shell: f64,
     sigma_lists: f64,
@@ -148,15 +203,16 @@ impl HardSpheres {
             cell,
             pbox,
             beads,
-            events: vec![
-                Event {
-                    partner: SHELL,
-                    partner_collisions: 0
+            plans: vec![
+                Plan {
+                    first: Event::UNKNOWN,
+                    runner_up: Event::UNKNOWN,
                 };
                 n
             ],
             calendar: Calendar::new(n),
             neighbours,
+            pairs: PairColumns::new(),
             shell,
             sigma_lists: diameter,
             sigma_ref: diameter,
@@ -312,14 +368,14 @@ impl HardSpheres {
                 continue;
             }
             self.clock = t;
-            let event = self.events[i];
+            let event = self.plans[i].first;
             if event.partner == SHELL {
                 self.recentre(i);
                 continue;
             }
             let j = event.partner as usize;
             if self.beads[j].collisions != event.partner_collisions {
-                self.schedule(i);
+                self.promote_runner_up(i);
                 continue;
             }
             self.collide(i, j);
@@ -409,9 +465,8 @@ impl HardSpheres {
     fn schedule_all(&mut self) {
         let times: Vec<f64> = (0..self.beads.len())
             .map(|i| {
-                let (t, event) = self.predict(i);
-                self.events[i] = event;
-                t
+                self.plans[i] = self.predict(i);
+                self.plans[i].first.time
             })
             .collect();
         self.calendar.rebuild(&times, self.clock);
@@ -419,39 +474,71 @@ impl HardSpheres {
 
     #[inline]
     fn schedule(&mut self, i: usize) {
-        let (t, event) = self.predict(i);
-        self.events[i] = event;
-        self.calendar.set(i, t);
+        self.plans[i] = self.predict(i);
+        self.calendar.set(i, self.plans[i].first.time);
     }
 
-    /// Earliest event of bead `i` from now: its shell exit or a collision
-    /// with a listed neighbour, whichever comes first.
+    /// Bead `i`'s event is void (its partner has collided): schedules the
+    /// runner-up (see the module doc), or re-predicts if it was used.
+    ///
+    /// Checking the runner-up's partner here and re-predicting at once was
+    /// slower: a stale runner-up often never comes up, because the bead
+    /// collides before and is re-predicted then anyway.
+    fn promote_runner_up(&mut self, i: usize) {
+        let next = self.plans[i].runner_up;
+        if next.partner == UNKNOWN {
+            self.schedule(i);
+        } else {
+            self.plans[i] = Plan {
+                first: next,
+                runner_up: Event::UNKNOWN,
+            };
+            self.calendar.set(i, next.time);
+        }
+    }
+
+    /// The two earliest events of bead `i` from now among its shell exit
+    /// and collisions with its listed neighbours (ties: list order).
     #[inline]
-    fn predict(&self, i: usize) -> (f64, Event) {
+    fn predict(&mut self, i: usize) -> Plan {
         let now = self.clock;
         let bi = self.beads[i];
         let ri = bi.r + bi.v * (now - bi.t);
         let sigma = self.sigma_at(now);
         let budget = self.shell - 0.5 * (sigma - self.sigma_lists) - SHELL_MARGIN * sigma;
         let offset = ri - self.neighbours.centre(i);
-        let mut best = shell_exit_delay(offset, bi.v, budget, self.growth);
-        let mut event = Event {
-            partner: SHELL,
-            partner_collisions: 0,
-        };
-        for &e in self.neighbours.of(i) {
-            let (j, shift) = self.neighbours.entry(e);
-            let bj = &self.beads[j];
-            let dr = bj.r + bj.v * (now - bj.t) - ri + shift;
-            if let Some(delay) = pair_collision_within(dr, bj.v - bi.v, sigma, self.growth, best) {
-                best = delay;
-                event = Event {
-                    partner: j as u32,
-                    partner_collisions: bj.collisions,
-                };
+        let shell_exit = shell_exit_delay(offset, bi.v, budget, self.growth);
+        let mut earliest = TwoEarliest::new(shell_exit);
+        let (beads, neighbours) = (&self.beads, &self.neighbours);
+        let list = neighbours.of(i);
+        for (batch, entries) in list.chunks(CHUNK).enumerate() {
+            self.pairs.gather(entries, |e| {
+                let (j, shift) = neighbours.entry(e);
+                let bj = &beads[j];
+                (bj.r + bj.v * (now - bj.t) - ri + shift, bj.v - bi.v)
+            });
+            for (k, &delay) in self.pairs.delays(sigma, self.growth).iter().enumerate() {
+                earliest.offer(delay, (batch * CHUNK + k) as u32);
             }
         }
-        (now + best, event)
+        let event = |(delay, at): (f64, u32)| {
+            let (partner, partner_collisions) = match at {
+                SHELL | UNKNOWN => (at, 0),
+                at => {
+                    let j = neighbours.entry(list[at as usize]).0;
+                    (j as u32, beads[j].collisions)
+                }
+            };
+            Event {
+                time: now + delay,
+                partner,
+                partner_collisions,
+            }
+        };
+        Plan {
+            first: event(earliest.first),
+            runner_up: event(earliest.runner_up),
+        }
     }
 
     /// Fails on the first pair (in bead order) closer than the diameter.

@@ -20,7 +20,10 @@
 //! How: delayed per-bead states (each bead carries its own time), one
 //! scheduled event per bead in Paul's bucketed calendar (a heap for the
 //! current bucket, unsorted lists for the near window, an overflow list),
-//! invalidation by per-bead collision counters, neighbour lists around
+//! invalidation by per-bead collision counters (an invalidated event is
+//! replaced by the runner-up of the same prediction when that one is still
+//! valid), a neighbour list's collision delays computed as columns in one
+//! vectorised loop, neighbour lists around
 //! per-bead shell centres (reach 1.5σ) rebuilt only when a bead leaves its
 //! shell, so no cell-crossing events (Smallenburg, Eur. Phys. J. E 45 (2022)
 //! 22). Prediction is overlap-safe: a touching or slightly overlapping pair
@@ -38,6 +41,7 @@ mod measure;
 mod modes;
 mod neighbours;
 mod order;
+mod pairs;
 mod periodic;
 mod predict;
 mod state;

@@ -17,25 +17,19 @@ use glam::DVec3;
 /// `a = dv² − g²`, `b = dr·dv − σ g`, `c = dr² − σ²`.
 #[inline]
 pub fn pair_collision_delay(dr: DVec3, dv: DVec3, sigma: f64, growth: f64) -> Option<f64> {
-    pair_collision_within(dr, dv, sigma, growth, f64::INFINITY)
+    let delay = pair_delay(dr, dv, sigma, growth);
+    (delay < f64::INFINITY).then_some(delay)
 }
 
-/// [`pair_collision_delay`] if it is below `horizon`, else `None`.
+/// [`pair_collision_delay`] as a plain number, `+∞` for never.
 ///
-/// Written to run without data-dependent branches until the final select:
-/// the conditions are combined with non-short-circuit `&`/`|`, and `τ <
-/// horizon` is tested as `c < horizon·q` (q > 0) so that the division is
-/// done only for a hit. A neighbour loop over such pairs is then bound by
-/// arithmetic, not by mispredicted branches (half the pairs recede, at
-/// random).
+/// Written without data-dependent branches: every pair pays the square
+/// root and the division, and the result is selected. A loop over a
+/// neighbour list then vectorises (see `pairs`), and no branch waits for the
+/// square root (half the pairs recede, at random, so such a branch would
+/// mispredict often).
 #[inline]
-pub(crate) fn pair_collision_within(
-    dr: DVec3,
-    dv: DVec3,
-    sigma: f64,
-    growth: f64,
-    horizon: f64,
-) -> Option<f64> {
+pub(crate) fn pair_delay(dr: DVec3, dv: DVec3, sigma: f64, growth: f64) -> f64 {
     let b = dr.dot(dv) - sigma * growth;
     let a = dv.length_squared() - growth * growth;
     let c = dr.length_squared() - sigma * sigma;
@@ -45,12 +39,12 @@ pub(crate) fn pair_collision_within(
     let approaching = b < 0.0;
     let meets = (approaching | (a < 0.0)) & (disc >= 0.0);
     let apart = c > 0.0;
-    if apart & meets & (c < horizon * q) {
-        Some(c / q)
-    } else if !apart & approaching {
-        Some(0.0)
+    let touching = if approaching { 0.0 } else { f64::INFINITY };
+    let separate = if meets { c / q } else { f64::INFINITY };
+    if apart {
+        separate
     } else {
-        None
+        touching
     }
 }
 
