@@ -4,7 +4,7 @@ use isopack_core::Cell;
 use rayon::prelude::*;
 
 use crate::bins::{Bins, SearchScratch};
-use crate::counting::counting_sort;
+use crate::counting::{order_by_column, place_in_rows, row_and_column_starts};
 use crate::{NeighborError, NeighborPair};
 
 /// Relative floating-point allowance of the validity criterion, times
@@ -60,8 +60,10 @@ pub struct VerletList {
     /// Search buffers and found pairs of each slab of z-layers.
     slabs: Vec<SearchScratch>,
     parallel: bool,
-    /// Scratch of the sort: pairs ordered by `j`, and their run starts.
-    by_j: Vec<NeighborPair>,
+    /// Scratch of the sort: the pairs of all slabs in one run (when there
+    /// are several), their indices ordered by `j`, and the runs of `j`.
+    joined: Vec<NeighborPair>,
+    by_j: Vec<u32>,
     column_offsets: Vec<u32>,
 }
 
@@ -87,6 +89,7 @@ impl VerletList {
             bins: Bins::default(),
             slabs: Vec::new(),
             parallel: false,
+            joined: Vec::new(),
             by_j: Vec::new(),
             column_offsets: Vec::new(),
         })
@@ -134,7 +137,6 @@ impl VerletList {
     /// [`set_parallel`](Self::set_parallel) asked for it. Each slab keeps
     /// its own buffers across builds.
     fn search(&mut self, lengths: DVec3, range: f64) {
-        self.bins.prepare_search();
         let layers = self.bins.z_layers();
         let slabs = if self.parallel {
             (2 * rayon::current_num_threads()).min(layers)
@@ -156,37 +158,25 @@ impl VerletList {
         }
     }
 
-    /// Two stable counting sorts, by `j` then by `i` (LSD radix on the
-    /// pair of indices), of the pairs of all slabs: linear time,
-    /// branch-free (sorting each short row on its own cost a mispredicted
-    /// loop exit per row), and the result does not depend on the search
-    /// order or the number of slabs.
+    /// The pairs of all slabs sorted into CSR rows (see
+    /// [`counting`](crate::counting)).
     fn sort_into_rows(&mut self, n: usize) {
-        const BLANK: NeighborPair = NeighborPair {
-            i: 0,
-            j: 0,
-            image: [0; 3],
+        let found: &[NeighborPair] = match self.slabs.as_slice() {
+            [slab] => &slab.pairs,
+            slabs => {
+                self.joined.clear();
+                for slab in slabs {
+                    self.joined.extend_from_slice(&slab.pairs);
+                }
+                &self.joined
+            }
         };
-        let found = self.slabs.iter().map(|slab| slab.pairs.len()).sum();
-        let (by_j, pairs) = (&mut self.by_j, &mut self.pairs);
-        by_j.resize(found, BLANK);
-        pairs.resize(found, BLANK);
-        counting_sort(
-            self.slabs
-                .iter()
-                .flat_map(|slab| slab.pairs.iter().copied()),
-            |p| p.j as usize,
-            n,
-            &mut self.column_offsets,
-            |p, slot| by_j[slot] = p,
-        );
-        counting_sort(
-            by_j.iter().copied(),
-            |p| p.i as usize,
-            n,
-            &mut self.row_offsets,
-            |p, slot| pairs[slot] = p,
-        );
+        let (rows, columns) = (&mut self.row_offsets, &mut self.column_offsets);
+        row_and_column_starts(found, n, rows, columns);
+        order_by_column(found, columns, &mut self.by_j);
+        // Placing advances the starts it is given: `rows` must keep them.
+        columns.copy_from_slice(rows);
+        place_in_rows(found, &self.by_j, columns, &mut self.pairs);
     }
 
     /// Runs the pair search of later builds in parallel on the current rayon

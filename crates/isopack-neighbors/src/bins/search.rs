@@ -1,29 +1,52 @@
-//! The pair search over the linked cells: a half stencil walked as x-row
-//! strips, with a branch-free distance scan.
+//! The pair search over the linked cells: a half stencil of x-row strips,
+//! each home bead tested against a strip a group of lanes at a time.
 
 use glam::DVec3;
 
-use super::Bins;
+use super::lanes::{lane_limit, HitWriter, Hits, Home, Probe, Tag, LANES};
+use super::{packed, Bins};
 use crate::NeighborPair;
 
 /// The half stencil as strips along x. With cells numbered x fastest, the 13
 /// offsets `o > 0` in (z, y, x) lexicographic order are the whole x-rows
-/// `(oy, oz)` below (3 cells each, contiguous in the sorted arrays unless
-/// they wrap) and the single cell `+x` of the home row; with the home cell
-/// they visit every unordered pair of neighbouring cells once.
+/// `(oy, oz)` below (3 cells each, adjacent in memory thanks to the ghost
+/// cells) and the single cell `+x` of the home row; with the home cell they
+/// visit every unordered pair of neighbouring cells once.
 const FULL_ROWS: [(i8, i8); 4] = [(-1, 1), (0, 1), (1, 1), (1, 0)];
-
-/// Home tail (+x merged when it does not wrap), +x when it wraps, and
-/// 4 full rows × at most 3 wrapped pieces.
-const MAX_STRIPS: usize = 14;
 
 /// Per-thread scratch and output of the pair search.
 #[derive(Debug, Default, Clone)]
 pub(crate) struct SearchScratch {
-    /// Kept candidates of one home cell.
-    hits: Vec<Hit>,
+    /// Kept candidates, as sorted indices.
+    hits: Hits,
     /// Pairs found, `i < j`, in search order.
     pub(crate) pairs: Vec<NeighborPair>,
+}
+
+/// A run of sorted entries seen through one shift along y and z (the shift
+/// along x is each entry's own, non-zero for ghost copies).
+#[derive(Clone, Copy)]
+struct Strip {
+    start: u32,
+    end: u32,
+    shift_yz: [f64; 2],
+    /// The shift in cells (x, y, z, pad), packed.
+    cells: u32,
+    /// Whether any entry is seen through a non-zero shift: `shift_yz`, or
+    /// a ghost copy's shift along x (`ghosts`).
+    shifted: bool,
+}
+
+impl Strip {
+    fn new(start: u32, end: u32, [wy, wz]: [i8; 2], ghosts: bool) -> Self {
+        Strip {
+            start,
+            end,
+            shift_yz: [wy.into(), wz.into()],
+            cells: packed::cells([0, wy, wz, 0]),
+            shifted: ghosts || wy != 0 || wz != 0,
+        }
+    }
 }
 
 impl Bins {
@@ -32,18 +55,12 @@ impl Bins {
         self.dims[2]
     }
 
-    /// Sets up the search after a binning (the x-neighbour runs of each
-    /// column of cells).
-    pub(crate) fn prepare_search(&mut self) {
-        let mx = self.dims[0];
-        self.x_pieces.clear();
-        self.x_pieces.extend((0..mx).map(|cx| XPieces::new(cx, mx)));
-    }
-
     /// Replaces `scratch.pairs` by every pair closer than `range` (centre
     /// distance, real units) whose first member lies in the z-layers
     /// `layers`, each once, `i < j`, in no particular order. Over all
-    /// layers this is every pair once. Needs [`Bins::prepare_search`].
+    /// layers this is every pair once. Runs the search compiled for
+    /// AVX-512 or AVX2 if the CPU has it (checked at run time; the same
+    /// bits as the portable code).
     pub(crate) fn search(
         &self,
         layers: std::ops::Range<usize>,
@@ -51,239 +68,238 @@ impl Bins {
         range: f64,
         scratch: &mut SearchScratch,
     ) {
+        let probe = Probe::new(self, lengths, range);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.search_avx512(layers, &probe, scratch);
+            }
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.search_avx2(layers, &probe, scratch);
+            }
+            return;
+        }
+        self.search_layers(layers, &probe, scratch);
+    }
+
+    /// [`Bins::search_layers`] compiled for AVX-512: eight lanes at a time,
+    /// the comparison by one mask instruction; the same bits.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must support AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    #[allow(unsafe_code)]
+    unsafe fn search_avx512(
+        &self,
+        layers: std::ops::Range<usize>,
+        probe: &Probe<false>,
+        scratch: &mut SearchScratch,
+    ) {
+        self.search_layers(layers, &probe.with_mask_instruction(), scratch);
+    }
+
+    /// [`Bins::search_layers`] compiled for AVX2: the same operations in
+    /// the same order on four lanes at a time instead of two, so the same
+    /// bits (Rust never fuses a multiply and an add by itself).
+    ///
+    /// # Safety
+    ///
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[allow(unsafe_code)]
+    unsafe fn search_avx2(
+        &self,
+        layers: std::ops::Range<usize>,
+        probe: &Probe<false>,
+        scratch: &mut SearchScratch,
+    ) {
+        self.search_layers(layers, probe, scratch);
+    }
+
+    /// The search over the home cells of `layers`, then the conversion of
+    /// the kept candidates to pairs.
+    #[inline(always)]
+    fn search_layers<const AVX512: bool>(
+        &self,
+        layers: std::ops::Range<usize>,
+        probe: &Probe<AVX512>,
+        scratch: &mut SearchScratch,
+    ) {
         let [mx, my, mz] = self.dims;
-        let range2 = range * range;
-        let mut strips = [Strip::EMPTY; MAX_STRIPS];
-        scratch.pairs.clear();
+        let ext = mx + 2;
+        scratch.hits.len = 0;
+        // The strips' shifts, made once per row of cells, not per cell.
+        let forward = Strip::new(0, 0, [0, 0], false);
         for cz in layers {
             for cy in 0..my {
                 let rows = FULL_ROWS.map(|(oy, oz)| {
                     let (ny, wy) = step(cy, oy, my);
                     let (nz, wz) = step(cz, oz, mz);
-                    ((nz * my + ny) * mx, [wy, wz])
+                    ((nz * my + ny) * ext, Strip::new(0, 0, [wy, wz], false))
                 });
-                let home_row = (cz * my + cy) * mx;
-                for (cx, pieces) in self.x_pieces.iter().enumerate() {
-                    let (count, home_end) = self.strips(home_row, cx, &rows, pieces, &mut strips);
-                    let strips = &strips[..count];
-                    self.search_home_cell(strips, home_end, lengths, range2, scratch);
+                let home_row = (cz * my + cy) * ext;
+                for cx in 1..=mx {
+                    let neighbours = (&forward, &rows);
+                    self.search_cell(home_row, cx, neighbours, probe, &mut scratch.hits);
                 }
             }
         }
+        self.convert(&scratch.hits, &mut scratch.pairs);
     }
 
-    /// The strips of home cell `cx` of `home_row`: `strips[0]` is the home
-    /// cell (extended by its +x neighbour when that does not wrap), then the
-    /// rest of the half stencil, empty strips left out. Returns the count
-    /// (0 if the home cell is empty) and the end of the home cell's run.
-    fn strips(
+    /// All pairs with a bead of cell `cx` (extended index) of the row
+    /// starting at `home_row` as first member; `neighbours` are the forward
+    /// strip and the four neighbour rows of the half stencil (row starts,
+    /// strips with their shifts but no extent yet).
+    #[inline(always)]
+    fn search_cell<const AVX512: bool>(
         &self,
         home_row: usize,
         cx: usize,
-        rows: &[(usize, [i8; 2]); 4],
-        pieces: &XPieces,
-        strips: &mut [Strip; MAX_STRIPS],
-    ) -> (usize, usize) {
-        let mx = self.dims[0];
-        let home = home_row + cx;
-        let plus_x_inside = cx + 1 < mx;
-        let end_cell = home + 1 + usize::from(plus_x_inside);
-        let (start, home_end) = (self.cell_start[home], self.cell_start[home + 1]);
-        if start == home_end {
-            return (0, 0);
-        }
-        strips[0] = Strip::new(start, self.cell_start[end_cell], [0; 3]);
-        let mut count = 1;
-        if !plus_x_inside {
-            count = self.push(home_row, (0, 0, 1), [0, 0], strips, count);
-        }
-        for &(row, wyz) in rows {
-            for &piece in &pieces.pieces[..pieces.count] {
-                count = self.push(row, piece, wyz, strips, count);
-            }
-        }
-        (count, home_end as usize)
-    }
-
-    /// Appends cells `lo..=hi` of `row` seen through shift `(wx, wy, wz)`,
-    /// if any bead is in them.
-    fn push(
-        &self,
-        row: usize,
-        (lo, hi, wx): (usize, usize, i8),
-        [wy, wz]: [i8; 2],
-        strips: &mut [Strip; MAX_STRIPS],
-        count: usize,
-    ) -> usize {
-        let (start, end) = (self.cell_start[row + lo], self.cell_start[row + hi + 1]);
-        if start == end {
-            return count;
-        }
-        strips[count] = Strip::new(start, end, [wx, wy, wz]);
-        count + 1
-    }
-
-    /// All pairs with a bead of the home cell as first member. Each
-    /// home × strip block is scanned as one flat loop and the kept pairs of
-    /// all blocks are converted in one pass: with about two beads per cell,
-    /// loop exits, not distances, are what costs.
-    fn search_home_cell(
-        &self,
-        strips: &[Strip],
-        home_end: usize,
-        lengths: DVec3,
-        range2: f64,
-        scratch: &mut SearchScratch,
+        (forward, rows): (&Strip, &[(usize, Strip); 4]),
+        probe: &Probe<AVX512>,
+        hits: &mut Hits,
     ) {
-        let SearchScratch { hits, pairs: out } = scratch;
-        let Some(&first) = strips.first() else {
+        let home = home_row + cx;
+        let (first, last) = (self.start[home], self.start[home + 1]);
+        if first == last {
             return;
-        };
-        let home = Strip {
-            end: home_end as u32,
-            ..first
-        };
-        let blocks = home.len() * strips.iter().map(Strip::len).sum::<usize>();
-        if hits.len() < blocks {
-            hits.resize(blocks, Hit::default());
         }
-        // Strip 0 is the home cell itself (and the +x cell after it): keep
-        // b > a only, so each home pair is listed once.
-        let mut kept = self.scan::<true>(&home, &first, 0, lengths, range2, hits, 0);
-        for (id, strip) in strips.iter().enumerate().skip(1) {
-            kept = self.scan::<false>(&home, strip, id, lengths, range2, hits, kept);
+        // Cells cx − 1, cx, cx + 1 of each row; the ghost cells are the
+        // first and the last of a row. Written out: `rows.map` is not
+        // inlined here.
+        let ghosts = cx == 1 || cx == self.dims[0];
+        let strip = |&(row, strip): &(usize, Strip)| Strip {
+            start: self.start[row + cx - 1],
+            end: self.start[row + cx + 2],
+            shifted: strip.shifted || ghosts,
+            ..strip
+        };
+        let strips = [
+            strip(&rows[0]),
+            strip(&rows[1]),
+            strip(&rows[2]),
+            strip(&rows[3]),
+        ];
+        let forward = Strip {
+            start: first,
+            end: self.start[home + 2],
+            shifted: cx == self.dims[0],
+            ..*forward
+        };
+        // Each home bead keeps at most every bead of its strips.
+        let per_bead: u32 = std::iter::once(&forward)
+            .chain(&strips)
+            .map(|s| s.end - s.start)
+            .sum();
+        let mut hits = hits.writer(((last - first) * per_bead) as usize);
+        // Home beads two at a time share the loads of the strips.
+        let mut a = first;
+        while a + 2 <= last {
+            let homes = [Home::new(self, a), Home::new(self, a + 1)];
+            self.search_homes(&homes, &forward, &strips, probe, &mut hits);
+            a += 2;
         }
-        for hit in &hits[..kept] {
-            let strip = &strips[usize::from(hit.strip)];
-            out.push(self.pair(hit.a as usize, hit.b as usize, strip.cells));
+        if a < last {
+            let homes = [Home::new(self, a)];
+            self.search_homes(&homes, &forward, &strips, probe, &mut hits);
         }
     }
 
-    /// Appends to `hits[kept..]` every (a, b), `a` in `home`, `b` in
-    /// `strip`, whose image is closer than the range, and returns the new
-    /// count. Branch-free: each candidate is written and kept by advancing
-    /// the count, and `(a, b)` steps through the block with a conditional
-    /// move. Adding a zero shift is exact (x + 0 = x), so one loop serves all
-    /// strips. `UPPER` keeps only b > a. With one cell along an axis a bead
-    /// may meet its own image, at distance ≥ min L > range: not kept.
-    #[allow(clippy::too_many_arguments)]
+    /// All pairs with one of the home beads `homes` as first member, the
+    /// groups of each strip loaded once for all of them: the forward strip
+    /// (the home cell, then the +x cell: partners after the home bead only,
+    /// so each pair is listed once), then the rows.
     #[inline(always)]
-    fn scan<const UPPER: bool>(
+    fn search_homes<const K: usize, const AVX512: bool>(
         &self,
-        home: &Strip,
-        strip: &Strip,
-        id: usize,
-        lengths: DVec3,
-        range2: f64,
-        hits: &mut [Hit],
-        mut kept: usize,
-    ) -> usize {
-        let (first, last) = (strip.start as usize, strip.end as usize - 1);
-        let (mut a, mut b) = (home.start as usize, first);
-        // At most MAX_STRIPS strips.
-        let strip_id = id as u8;
-        for _ in 0..home.len() * strip.len() {
-            // Same operation order as Cell::separation: (s_j − s_i) − round(…).
-            let d = self.pos[b] - self.pos[a] + strip.shift;
-            let close = (lengths * d).length_squared() < range2;
-            // Sorted indices < n ≤ u32::MAX (checked by the caller).
-            hits[kept] = Hit {
-                a: a as u32,
-                b: b as u32,
-                strip: strip_id,
-            };
-            kept += usize::from(close && (!UPPER || b > a));
-            let row_done = b == last;
-            a += usize::from(row_done);
-            b = if row_done { first } else { b + 1 };
+        homes: &[Home; K],
+        forward: &Strip,
+        strips: &[Strip; 4],
+        probe: &Probe<AVX512>,
+        hits: &mut HitWriter,
+    ) {
+        // Which strips are shifted follows the loop over cells, so the
+        // branches predict well.
+        if forward.shifted {
+            self.scan::<true, true, AVX512>(homes, forward, probe, hits);
+        } else {
+            self.scan::<true, false, AVX512>(homes, forward, probe, hits);
         }
-        kept
-    }
-
-    /// The half-list entry for sorted beads `a`, `b` with cell shift `w`:
-    /// in input coordinates `s = p + ⌊s⌋` the image is `w + ⌊s_a⌋ − ⌊s_b⌋`,
-    /// negated if the pair is stored the other way round. Branch-free: which
-    /// bead has the lower index is a coin toss, a branch on it mispredicts
-    /// half the time.
-    fn pair(&self, a: usize, b: usize, w: [i8; 3]) -> NeighborPair {
-        let (fa, fb) = (self.floor[a], self.floor[b]);
-        let (i, j) = (self.bead[a], self.bead[b]);
-        let sign = if i < j { 1 } else { -1 };
-        NeighborPair {
-            i: i.min(j),
-            j: i.max(j),
-            image: std::array::from_fn(|k| sign * (w[k] + fa[k] - fb[k])),
-        }
-    }
-}
-
-/// A candidate pair of sorted beads and the strip it was seen through.
-#[derive(Clone, Copy, Debug, Default)]
-struct Hit {
-    a: u32,
-    b: u32,
-    strip: u8,
-}
-
-/// A run of sorted beads (one cell or adjacent cells of an x-row) seen
-/// through one image shift, in cells and as a fractional vector.
-#[derive(Clone, Copy)]
-struct Strip {
-    start: u32,
-    end: u32,
-    cells: [i8; 3],
-    shift: DVec3,
-}
-
-impl Strip {
-    const EMPTY: Strip = Strip {
-        start: 0,
-        end: 0,
-        cells: [0; 3],
-        shift: DVec3::ZERO,
-    };
-
-    fn len(&self) -> usize {
-        (self.end - self.start) as usize
-    }
-
-    fn new(start: u32, end: u32, cells: [i8; 3]) -> Self {
-        let shift = DVec3::new(cells[0].into(), cells[1].into(), cells[2].into());
-        Strip {
-            start,
-            end,
-            cells,
-            shift,
-        }
-    }
-}
-
-/// The x-neighbours −1, 0, +1 of cell `cx` as runs of cells adjacent in
-/// memory with one shift each: one run inside the row, two at its ends,
-/// three when the row has a single cell.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct XPieces {
-    pieces: [(usize, usize, i8); 3],
-    count: usize,
-}
-
-impl XPieces {
-    fn new(cx: usize, mx: usize) -> Self {
-        let mut runs = XPieces {
-            pieces: [(0, 0, 0); 3],
-            count: 0,
-        };
-        for ox in -1..=1 {
-            let (nx, wx) = step(cx, ox, mx);
-            match runs.count.checked_sub(1).map(|k| &mut runs.pieces[k]) {
-                Some((_, hi, w)) if *w == wx && nx == *hi + 1 => *hi = nx,
-                _ => {
-                    runs.pieces[runs.count] = (nx, nx, wx);
-                    runs.count += 1;
-                }
+        for strip in strips {
+            if strip.shifted {
+                self.scan::<false, true, AVX512>(homes, strip, probe, hits);
+            } else {
+                self.scan::<false, false, AVX512>(homes, strip, probe, hits);
             }
         }
-        runs
+    }
+
+    /// Appends the partners of each of `homes` in `strip` to `hits`
+    /// (`FORWARD`: only partners after the home bead; `SHIFTED`: the strip
+    /// is seen through a non-zero shift, see [`Strip`]). At least one group
+    /// of lanes is tested, so a short or empty strip costs no mispredicted
+    /// loop exit. With one cell along an axis a bead may meet its own
+    /// image, at distance ≥ min L > range: not kept.
+    #[inline(always)]
+    fn scan<const FORWARD: bool, const SHIFTED: bool, const AVX512: bool>(
+        &self,
+        homes: &[Home],
+        strip: &Strip,
+        probe: &Probe<AVX512>,
+        hits: &mut HitWriter,
+    ) {
+        let mut first = strip.start;
+        loop {
+            let limit = lane_limit(strip.end.saturating_sub(first) as usize);
+            let group = probe.group::<SHIFTED>(first as usize);
+            for home in homes {
+                let mut mask = probe.close_lanes::<SHIFTED>(home, &group, strip.shift_yz) & limit;
+                if FORWARD {
+                    // Lanes up to the home bead's own.
+                    let skip = (home.index + 1).saturating_sub(first).min(LANES as u32);
+                    mask &= usize::MAX << skip;
+                }
+                let tag = Tag::new(home.bead, packed::from_home(strip.cells, home.offset));
+                hits.push_lanes(first, mask, tag);
+            }
+            first += LANES as u32;
+            if first >= strip.end {
+                break;
+            }
+        }
+    }
+
+    /// The half-list entries of the kept candidates: in input coordinates
+    /// `s = p + ⌊s⌋` the image is the strip shift plus the ghost's x shift
+    /// plus `⌊s_a⌋ − ⌊s_b⌋` (the entries' offsets; the home bead's part is
+    /// in the tag), negated if the pair is stored the other way round. Branch-free: which bead has the lower
+    /// index is a coin toss, a branch on it mispredicts half the time.
+    fn convert(&self, hits: &Hits, pairs: &mut Vec<NeighborPair>) {
+        let n = hits.len;
+        let (partner, tag) = (&hits.partner[..n], &hits.tag[..n]);
+        let entry = &self.entry[..];
+        pairs.clear();
+        pairs.extend((0..n).map(|k| {
+            let ((i, from_home), to) = (tag[k].get(), entry[partner[k] as usize]);
+            let j = to.bead;
+            NeighborPair {
+                i: i.min(j),
+                j: i.max(j),
+                image: packed::image(from_home, to.offset, i > j),
+            }
+        }));
     }
 }
 
@@ -304,12 +320,65 @@ fn step(c: usize, offset: i8, m: usize) -> (usize, i8) {
 mod tests {
     use glam::DVec3;
     use isopack_core::Cell;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
-    use super::Bins;
+    use super::{Bins, Probe, SearchScratch};
+
+    /// The code paths of the search this CPU can run: the portable code,
+    /// and the same compiled for AVX2 and for AVX-512 where available.
+    fn paths() -> Vec<&'static str> {
+        let mut paths = vec!["portable"];
+        #[cfg(target_arch = "x86_64")]
+        for (path, present) in [
+            ("avx2", std::arch::is_x86_feature_detected!("avx2")),
+            ("avx512", std::arch::is_x86_feature_detected!("avx512f")),
+        ] {
+            if present {
+                paths.push(path);
+            }
+        }
+        paths
+    }
+
+    /// The pairs found by one code path, as sorted `(i, j, image)`.
+    fn found(bins: &Bins, lengths: DVec3, range: f64, path: &str) -> Vec<(u32, u32, [i8; 3])> {
+        let mut scratch = SearchScratch::default();
+        let probe = Probe::new(bins, lengths, range);
+        let layers = 0..bins.z_layers();
+        match path {
+            // SAFETY (both): `paths` lists a path only if the CPU has it.
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            "avx2" => unsafe { bins.search_avx2(layers, &probe, &mut scratch) },
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            "avx512" => unsafe { bins.search_avx512(layers, &probe, &mut scratch) },
+            _ => bins.search_layers(layers, &probe, &mut scratch),
+        }
+        let mut found: Vec<_> = scratch.pairs.iter().map(|p| (p.i, p.j, p.image)).collect();
+        found.sort_unstable();
+        found
+    }
+
+    /// Every pair closer than `range` by minimum image, i < j, with the
+    /// image of `j` seen from `i` in the coordinates `s` as given.
+    fn brute_force(cell: &Cell, s: &[DVec3], range: f64) -> Vec<(u32, u32, [i8; 3])> {
+        let mut expected = Vec::new();
+        for i in 0..s.len() {
+            for j in i + 1..s.len() {
+                if cell.separation(s[i], s[j]).length_squared() < range * range {
+                    let image = (-(s[j] - s[i]).round()).to_array().map(|x| x as i8);
+                    expected.push((i as u32, j as u32, image));
+                }
+            }
+        }
+        expected
+    }
 
     /// One or two cells along an axis (reachable only through the cell cap
     /// or wide cells): every pair within the range is found once, with the
-    /// nearest image, as a brute-force scan finds it.
+    /// nearest image, as a brute-force scan finds it, on both code paths.
     #[test]
     fn one_and_two_cells_per_axis_match_brute_force() {
         let lengths = DVec3::new(2.5, 3.1, 5.0);
@@ -325,26 +394,58 @@ mod tests {
             })
             .collect();
         let range = 1.2;
+        let expected = brute_force(&cell, &s, range);
+        assert!(expected.len() > 50, "the test needs pairs");
         for width in [5.0, 2.4] {
             let mut bins = Bins::default();
             bins.bin(lengths, width, &s).expect("in range");
-            bins.prepare_search();
-            let mut scratch = super::SearchScratch::default();
-            bins.search(0..bins.z_layers(), lengths, range, &mut scratch);
-            let mut found = scratch.pairs;
-            found.sort_unstable_by_key(|p| (p.i, p.j));
-            let mut expected = Vec::new();
-            for i in 0..s.len() {
-                for j in i + 1..s.len() {
-                    if cell.separation(s[i], s[j]).length_squared() < range * range {
-                        let image = (-(s[j] - s[i]).round()).to_array().map(|x| x as i8);
-                        expected.push((i as u32, j as u32, image));
-                    }
-                }
+            for path in paths() {
+                let found = found(&bins, lengths, range, path);
+                assert_eq!(found, expected, "cell width {width}, {path}");
             }
-            assert!(expected.len() > 50, "the test needs pairs");
-            let found: Vec<_> = found.iter().map(|p| (p.i, p.j, p.image)).collect();
-            assert_eq!(found, expected, "cell width {width}");
+        }
+    }
+
+    /// The portable code and its AVX2 and AVX-512 builds (the same source)
+    /// find the same pairs with the same images as a brute-force scan, in
+    /// dense, elongated and dilute boxes, with coordinates on cell faces,
+    /// exactly at the range, and left unwrapped.
+    #[test]
+    fn portable_and_vector_paths_match_brute_force() {
+        let range = 1.1;
+        for (k, (lengths, n)) in [
+            (DVec3::splat(7.5), 400),
+            (DVec3::new(2.3, 40.0, 2.5), 300),
+            (DVec3::new(9.0, 3.3, 4.4), 40),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let cell = Cell::new(lengths).expect("box");
+            let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
+            let mut s: Vec<DVec3> = (0..n)
+                .map(|_| DVec3::new(rng.random(), rng.random(), rng.random()))
+                .collect();
+            // Beads on cell faces, a partner exactly at the range, and
+            // coordinates a period or so away from [0, 1).
+            let cells = (lengths / range).floor();
+            s[0] = DVec3::ONE / cells;
+            s[1] = s[0] + cell.to_frac(DVec3::new(range, 0.0, 0.0));
+            s[2] = s[0] + cell.to_frac(DVec3::new(0.0, range * (1.0 - 1e-15), 0.0));
+            for sk in s.iter_mut().skip(3).step_by(7) {
+                *sk += DVec3::new(-1.0, 2.0, 0.0);
+            }
+            let expected = brute_force(&cell, &s, range);
+            assert!(expected.len() > n / 4, "the test needs pairs");
+            let mut bins = Bins::default();
+            bins.bin(lengths, range, &s).expect("in range");
+            for path in paths() {
+                assert_eq!(
+                    found(&bins, lengths, range, path),
+                    expected,
+                    "box {k}, {path}"
+                );
+            }
         }
     }
 }
