@@ -228,13 +228,15 @@ impl TouchList {
 
     /// Geometry pass: the touching pairs (|r_ij| < a), by a branch-free
     /// compaction (whether a listed pair touches is a coin toss the branch
-    /// predictor loses).
+    /// predictor loses). A NaN separation counts as touching, so that the
+    /// NaN reaches the forces and the next kick reports it.
     #[inline(always)]
     fn find(&mut self, view: &BeadView<'_>, pairs: &[NeighborPair]) {
         let mut len = 0;
         for (k, p) in pairs.iter().enumerate() {
             self.slots[len] = k as u32;
-            len += usize::from(separation(view, p).length_squared() < 1.0);
+            let apart = separation(view, p).length_squared() >= 1.0;
+            len += usize::from(!apart);
         }
         self.len = len;
     }
