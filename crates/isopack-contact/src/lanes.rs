@@ -139,13 +139,13 @@ impl<const W: usize> ForceLanes<W> {
 
 /// Lane `l` of a `[[f64; W]; 3]` as a vector.
 #[inline(always)]
-fn lane<const W: usize>(v: &[[f64; W]; 3], l: usize) -> DVec3 {
+pub fn lane<const W: usize>(v: &[[f64; W]; 3], l: usize) -> DVec3 {
     DVec3::new(v[0][l], v[1][l], v[2][l])
 }
 
 /// Stores `x` into lane `l` of a `[[f64; W]; 3]`.
 #[inline(always)]
-fn set_lane<const W: usize>(v: &mut [[f64; W]; 3], l: usize, x: DVec3) {
+pub fn set_lane<const W: usize>(v: &mut [[f64; W]; 3], l: usize, x: DVec3) {
     v[0][l] = x.x;
     v[1][l] = x.y;
     v[2][l] = x.z;
@@ -185,18 +185,18 @@ impl HertzMindlin {
         let (sin, cos) = pivot_sin_cos(&k.pivot_angle);
         if self.friction().is_frictional() {
             for l in 0..W {
-                self.lane::<W, true>(k, history, out, (sin[l], cos[l]), l);
+                self.update_lane::<W, true>(k, history, out, (sin[l], cos[l]), l);
             }
         } else {
             for l in 0..W {
-                self.lane::<W, false>(k, history, out, (sin[l], cos[l]), l);
+                self.update_lane::<W, false>(k, history, out, (sin[l], cos[l]), l);
             }
         }
     }
 
     /// Slots 1–6 for lane `l`, branch-free.
     #[inline(always)]
-    fn lane<const W: usize, const FRICTION: bool>(
+    fn update_lane<const W: usize, const FRICTION: bool>(
         &self,
         k: &KinematicsLanes<W>,
         history: &mut HistoryLanes<W>,

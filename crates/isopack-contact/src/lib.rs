@@ -35,5 +35,5 @@
 mod lanes;
 mod law;
 
-pub use lanes::{ForceLanes, HistoryLanes, KinematicsLanes, LANES};
+pub use lanes::{lane, set_lane, ForceLanes, HistoryLanes, KinematicsLanes, LANES};
 pub use law::{ContactForce, ContactHistory, ContactKinematics, HertzMindlin};

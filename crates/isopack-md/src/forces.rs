@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 use isopack_contact::{
-    ContactHistory, ForceLanes, HertzMindlin, HistoryLanes, KinematicsLanes, LANES,
+    lane, set_lane, ContactHistory, ForceLanes, HertzMindlin, HistoryLanes, KinematicsLanes, LANES,
 };
 use rayon::prelude::*;
 
@@ -262,18 +262,6 @@ fn for_each_separated(was: &[u32], now: &[u32], mut forget: impl FnMut(usize)) {
             forget(k as usize);
         }
     }
-}
-
-/// Lane `l` of a `[[f64; LANES]; 3]` as a vector.
-#[inline(always)]
-fn lane(v: &[[f64; LANES]; 3], l: usize) -> DVec3 {
-    DVec3::new(v[0][l], v[1][l], v[2][l])
-}
-
-/// Stores `x` into lane `l` of a `[[f64; LANES]; 3]`.
-#[inline(always)]
-fn set_lane(v: &mut [[f64; LANES]; 3], l: usize, x: DVec3) {
-    [v[0][l], v[1][l], v[2][l]] = x.to_array();
 }
 
 /// Up to [`LANES`] touching pairs on their way through the law, as
