@@ -12,8 +12,9 @@
 //! and proposes a spatial (Morton) ordering of beads for cache locality
 //! ([`spatial_order`], [`permute`], [`invert_permutation`]). The pair search
 //! can run on the rayon pool ([`VerletList::set_parallel`]), and runs
-//! compiled for AVX-512 or AVX2 on x86-64 CPUs that have them (detected at
-//! run time); the list is the same bit for bit either way.
+//! compiled for AVX-512 (its inner loop written with intrinsics) or AVX2
+//! on x86-64 CPUs that have them (detected at run time); the list is the
+//! same bit for bit either way.
 //!
 //! Sorted `(i, j)` order is the pair identity the MD engine relies on: the
 //! tangential history of each contact is carried from the old list to the

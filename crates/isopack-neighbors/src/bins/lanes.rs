@@ -48,7 +48,7 @@ const fn kept_count() -> [u8; 1 << LANES] {
 #[derive(Clone, Copy)]
 pub(super) struct Home {
     pub(super) index: u32,
-    p: [f64; 3],
+    pub(super) p: [f64; 3],
     /// Input index and packed image offset of the home bead's entry.
     pub(super) bead: u32,
     pub(super) offset: u32,
@@ -74,6 +74,7 @@ impl Home {
 /// [`packed::image`](super::packed::image)), as one `u64` so that a group
 /// of lanes takes one broadcast store.
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(transparent)]
 pub(super) struct Tag(u64);
 
 impl Tag {
@@ -86,6 +87,13 @@ impl Tag {
     #[inline(always)]
     pub(super) fn get(self) -> (u32, u32) {
         (self.0 as u32, (self.0 >> 32) as u32)
+    }
+
+    /// The tag as stored.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub(super) fn bits(self) -> u64 {
+        self.0
     }
 }
 
@@ -142,6 +150,42 @@ impl HitWriter<'_> {
         *group(self.tag, at) = [tag; LANES];
         self.written += usize::from(KEPT_COUNT[mask]);
     }
+
+    /// [`push_lanes`](Self::push_lanes) for the AVX-512 scan: `partners`
+    /// holds `first + lane` in its low eight 32-bit lanes, `tag` the tag
+    /// in each 64-bit lane, `mask` the kept lanes; they are packed by
+    /// `vpcompressd` (in lane order, like the table).
+    ///
+    /// # Safety
+    ///
+    /// The CPU must support AVX-512F and POPCNT.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,popcnt")]
+    #[inline]
+    #[allow(unsafe_code)]
+    pub(super) unsafe fn push_compressed(
+        &mut self,
+        partners: std::arch::x86_64::__m512i,
+        mask: u8,
+        tag: std::arch::x86_64::__m512i,
+    ) {
+        use std::arch::x86_64::{
+            _mm256_storeu_si256, _mm512_castsi512_si256, _mm512_maskz_compress_epi32,
+            _mm512_storeu_si512,
+        };
+        let at = self.written;
+        let kept = _mm512_maskz_compress_epi32(u16::from(mask), partners);
+        // SAFETY: `group` gives `LANES` slots (eight `u32`, eight `Tag`s of
+        // one `u64` each, `repr(transparent)`): 32 and 64 bytes, written
+        // unaligned.
+        unsafe {
+            let partner = group(self.partner, at).as_mut_ptr();
+            _mm256_storeu_si256(partner.cast(), _mm512_castsi512_si256(kept));
+            let tags = group(self.tag, at).as_mut_ptr();
+            _mm512_storeu_si512(tags.cast(), tag);
+        }
+        self.written += mask.count_ones() as usize;
+    }
 }
 
 impl Drop for HitWriter<'_> {
@@ -163,13 +207,14 @@ fn group<T>(column: &mut [T], first: usize) -> &mut [T; LANES] {
 /// What the distance test needs: the position columns (x, y, z and the
 /// ghosts' x shift), cut to one common length so that one bounds check
 /// serves all loads of a group; box lengths and squared range.
-/// `AVX512`: compare with the AVX-512 mask instruction (only in the search
-/// compiled for AVX-512).
+/// `AVX512`: scan with the AVX-512 intrinsics of
+/// [`avx512::scan`](super::avx512::scan) (only in the search compiled for
+/// AVX-512).
 #[derive(Clone, Copy)]
 pub(super) struct Probe<'a, const AVX512: bool> {
-    columns: [&'a [f64]; 4],
-    lengths: [f64; 3],
-    range2: f64,
+    pub(super) columns: [&'a [f64]; 4],
+    pub(super) lengths: [f64; 3],
+    pub(super) range2: f64,
 }
 
 impl<'a> Probe<'a, false> {
@@ -184,10 +229,10 @@ impl<'a> Probe<'a, false> {
         }
     }
 
-    /// The same probe comparing with the AVX-512 mask instruction; for
-    /// the search compiled for AVX-512 only.
+    /// The same probe scanning with AVX-512 intrinsics; for the search
+    /// compiled for AVX-512 only.
     #[cfg(target_arch = "x86_64")]
-    pub(super) fn with_mask_instruction(self) -> Probe<'a, true> {
+    pub(super) fn for_avx512(self) -> Probe<'a, true> {
         let Probe {
             columns,
             lengths,
@@ -265,38 +310,10 @@ impl<const AVX512: bool> Probe<'_, AVX512> {
         };
         let (ax, ay, az) = (axis(0), axis(1), axis(2));
         let d2: [f64; LANES] = std::array::from_fn(|k| ax[k] + ay[k] + az[k]);
-        #[cfg(target_arch = "x86_64")]
-        if AVX512 {
-            // SAFETY: a `Probe<true>` is made only by the search compiled
-            // for AVX-512, which runs after checking that the CPU has it.
-            #[allow(unsafe_code)]
-            return unsafe { below_avx512(&d2, self.range2) };
-        }
         let mut mask = 0;
         for (k, &d2) in d2.iter().enumerate() {
             mask |= usize::from(d2 < self.range2) << k;
         }
         mask
     }
-}
-
-/// Bit `k` set iff `d2[k] < threshold` (false for NaN, like `<`), in one
-/// compare into a mask register: LLVM makes eight mask shifts of the
-/// portable loop on AVX-512. Its intrinsics are stable since Rust 1.89,
-/// as are the AVX-512 target features the workspace already enables.
-///
-/// # Safety
-///
-/// The CPU must support AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline]
-#[allow(unsafe_code)]
-unsafe fn below_avx512(d2: &[f64; LANES], threshold: f64) -> usize {
-    use std::arch::x86_64::{_mm512_cmp_pd_mask, _mm512_loadu_pd, _mm512_set1_pd, _CMP_LT_OQ};
-    let d2 = _mm512_loadu_pd(d2.as_ptr());
-    usize::from(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(
-        d2,
-        _mm512_set1_pd(threshold),
-    ))
 }

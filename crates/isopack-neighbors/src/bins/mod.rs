@@ -2,6 +2,8 @@ use glam::DVec3;
 
 use crate::NeighborError;
 
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 mod lanes;
 mod packed;
 mod search;

@@ -26,12 +26,12 @@ pub(crate) struct SearchScratch {
 /// A run of sorted entries seen through one shift along y and z (the shift
 /// along x is each entry's own, non-zero for ghost copies).
 #[derive(Clone, Copy)]
-struct Strip {
-    start: u32,
-    end: u32,
-    shift_yz: [f64; 2],
+pub(super) struct Strip {
+    pub(super) start: u32,
+    pub(super) end: u32,
+    pub(super) shift_yz: [f64; 2],
     /// The shift in cells (x, y, z, pad), packed.
-    cells: u32,
+    pub(super) cells: u32,
     /// Whether any entry is seen through a non-zero shift: `shift_yz`, or
     /// a ghost copy's shift along x (`ghosts`).
     shifted: bool,
@@ -59,8 +59,9 @@ impl Bins {
     /// distance, real units) whose first member lies in the z-layers
     /// `layers`, each once, `i < j`, in no particular order. Over all
     /// layers this is every pair once. Runs the search compiled for
-    /// AVX-512 or AVX2 if the CPU has it (checked at run time; the same
-    /// bits as the portable code).
+    /// AVX-512 (with BMI2 and POPCNT; strips scanned by intrinsics) or
+    /// AVX2 if the CPU has it (checked at run time; the same bits as the
+    /// portable code).
     pub(crate) fn search(
         &self,
         layers: std::ops::Range<usize>,
@@ -70,8 +71,12 @@ impl Bins {
     ) {
         let probe = Probe::new(self, lengths, range);
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F, checked just above.
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("bmi2")
+            && std::arch::is_x86_feature_detected!("popcnt")
+        {
+            // SAFETY: the CPU has AVX-512F, BMI2 and POPCNT, checked just
+            // above.
             #[allow(unsafe_code)]
             unsafe {
                 self.search_avx512(layers, &probe, scratch);
@@ -90,14 +95,14 @@ impl Bins {
         self.search_layers(layers, &probe, scratch);
     }
 
-    /// [`Bins::search_layers`] compiled for AVX-512: eight lanes at a time,
-    /// the comparison by one mask instruction; the same bits.
+    /// [`Bins::search_layers`] compiled for AVX-512, its strips scanned by
+    /// [`avx512::scan`](super::avx512::scan); the same bits.
     ///
     /// # Safety
     ///
-    /// The CPU must support AVX-512F.
+    /// The CPU must support AVX-512F, BMI2 and POPCNT.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,bmi2,popcnt")]
     #[allow(unsafe_code)]
     unsafe fn search_avx512(
         &self,
@@ -105,7 +110,7 @@ impl Bins {
         probe: &Probe<false>,
         scratch: &mut SearchScratch,
     ) {
-        self.search_layers(layers, &probe.with_mask_instruction(), scratch);
+        self.search_layers(layers, &probe.for_avx512(), scratch);
     }
 
     /// [`Bins::search_layers`] compiled for AVX2: the same operations in
@@ -233,15 +238,15 @@ impl Bins {
         // Which strips are shifted follows the loop over cells, so the
         // branches predict well.
         if forward.shifted {
-            self.scan::<true, true, AVX512>(homes, forward, probe, hits);
+            self.scan::<K, true, true, AVX512>(homes, forward, probe, hits);
         } else {
-            self.scan::<true, false, AVX512>(homes, forward, probe, hits);
+            self.scan::<K, true, false, AVX512>(homes, forward, probe, hits);
         }
         for strip in strips {
             if strip.shifted {
-                self.scan::<false, true, AVX512>(homes, strip, probe, hits);
+                self.scan::<K, false, true, AVX512>(homes, strip, probe, hits);
             } else {
-                self.scan::<false, false, AVX512>(homes, strip, probe, hits);
+                self.scan::<K, false, false, AVX512>(homes, strip, probe, hits);
             }
         }
     }
@@ -251,15 +256,28 @@ impl Bins {
     /// is seen through a non-zero shift, see [`Strip`]). At least one group
     /// of lanes is tested, so a short or empty strip costs no mispredicted
     /// loop exit. With one cell along an axis a bead may meet its own
-    /// image, at distance ≥ min L > range: not kept.
+    /// image, at distance ≥ min L > range: not kept. The search compiled
+    /// for AVX-512 runs the same loop written with intrinsics
+    /// ([`avx512::scan`](super::avx512::scan)).
     #[inline(always)]
-    fn scan<const FORWARD: bool, const SHIFTED: bool, const AVX512: bool>(
+    fn scan<const K: usize, const FORWARD: bool, const SHIFTED: bool, const AVX512: bool>(
         &self,
-        homes: &[Home],
+        homes: &[Home; K],
         strip: &Strip,
         probe: &Probe<AVX512>,
         hits: &mut HitWriter,
     ) {
+        #[cfg(target_arch = "x86_64")]
+        if AVX512 {
+            // SAFETY: a `Probe<true>` is made only by the search compiled
+            // for AVX-512, which runs after checking that the CPU has
+            // AVX-512F, BMI2 and POPCNT.
+            #[allow(unsafe_code)]
+            unsafe {
+                super::avx512::scan::<FORWARD, SHIFTED, K, AVX512>(probe, homes, strip, hits);
+            }
+            return;
+        }
         let mut first = strip.start;
         loop {
             let limit = lane_limit(strip.end.saturating_sub(first) as usize);
@@ -291,8 +309,8 @@ impl Bins {
         let (partner, tag) = (&hits.partner[..n], &hits.tag[..n]);
         let entry = &self.entry[..];
         pairs.clear();
-        pairs.extend((0..n).map(|k| {
-            let ((i, from_home), to) = (tag[k].get(), entry[partner[k] as usize]);
+        pairs.extend(partner.iter().zip(tag).map(|(&partner, tag)| {
+            let ((i, from_home), to) = (tag.get(), entry[partner as usize]);
             let j = to.bead;
             NeighborPair {
                 i: i.min(j),
@@ -324,15 +342,22 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     use super::{Bins, Probe, SearchScratch};
+    use crate::NeighborPair;
 
     /// The code paths of the search this CPU can run: the portable code,
-    /// and the same compiled for AVX2 and for AVX-512 where available.
+    /// the same compiled for AVX2, and the AVX-512 build with its
+    /// intrinsics scan, where available.
     fn paths() -> Vec<&'static str> {
         let mut paths = vec!["portable"];
         #[cfg(target_arch = "x86_64")]
         for (path, present) in [
             ("avx2", std::arch::is_x86_feature_detected!("avx2")),
-            ("avx512", std::arch::is_x86_feature_detected!("avx512f")),
+            (
+                "avx512",
+                std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("bmi2")
+                    && std::arch::is_x86_feature_detected!("popcnt"),
+            ),
         ] {
             if present {
                 paths.push(path);
@@ -343,6 +368,16 @@ mod tests {
 
     /// The pairs found by one code path, as sorted `(i, j, image)`.
     fn found(bins: &Bins, lengths: DVec3, range: f64, path: &str) -> Vec<(u32, u32, [i8; 3])> {
+        let mut found: Vec<_> = in_search_order(bins, lengths, range, path)
+            .iter()
+            .map(|p| (p.i, p.j, p.image))
+            .collect();
+        found.sort_unstable();
+        found
+    }
+
+    /// The pairs found by one code path, in the order it found them.
+    fn in_search_order(bins: &Bins, lengths: DVec3, range: f64, path: &str) -> Vec<NeighborPair> {
         let mut scratch = SearchScratch::default();
         let probe = Probe::new(bins, lengths, range);
         let layers = 0..bins.z_layers();
@@ -356,9 +391,7 @@ mod tests {
             "avx512" => unsafe { bins.search_avx512(layers, &probe, &mut scratch) },
             _ => bins.search_layers(layers, &probe, &mut scratch),
         }
-        let mut found: Vec<_> = scratch.pairs.iter().map(|p| (p.i, p.j, p.image)).collect();
-        found.sort_unstable();
-        found
+        scratch.pairs
     }
 
     /// Every pair closer than `range` by minimum image, i < j, with the
@@ -406,8 +439,9 @@ mod tests {
         }
     }
 
-    /// The portable code and its AVX2 and AVX-512 builds (the same source)
-    /// find the same pairs with the same images as a brute-force scan, in
+    /// The portable code, its AVX2 build (the same source) and the
+    /// AVX-512 build (its scan written with intrinsics) find the same pairs
+    /// with the same images as a brute-force scan, in
     /// dense, elongated and dilute boxes, with coordinates on cell faces,
     /// exactly at the range, and left unwrapped.
     #[test]
@@ -446,6 +480,29 @@ mod tests {
                     "box {k}, {path}"
                 );
             }
+        }
+    }
+
+    /// The intrinsics scan of the AVX-512 build does what the portable
+    /// scan does in the same order: the same pairs come out in the same
+    /// sequence, not only as the same set.
+    #[test]
+    fn vector_paths_find_pairs_in_the_portable_order() {
+        let (lengths, range) = (DVec3::new(8.0, 6.6, 9.9), 1.1);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let s: Vec<DVec3> = (0..500)
+            .map(|_| DVec3::new(rng.random(), rng.random(), rng.random()))
+            .collect();
+        let mut bins = Bins::default();
+        bins.bin(lengths, range, &s).expect("in range");
+        let portable = in_search_order(&bins, lengths, range, "portable");
+        assert!(portable.len() > 500, "the test needs pairs");
+        for path in paths() {
+            assert_eq!(
+                in_search_order(&bins, lengths, range, path),
+                portable,
+                "{path}"
+            );
         }
     }
 }
