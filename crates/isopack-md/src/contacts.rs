@@ -1,8 +1,16 @@
-//! Per-pair contact state, stored in flat arrays parallel to the Verlet list,
-//! and carried over neighbour-list rebuilds.
+//! Contact state: one slot per pair that has touched since the last
+//! neighbour-list build, stored as columns (one array per component), one
+//! set per chunk of the contact loop; carried over list rebuilds.
+//!
+//! Why slots: a pair keeps its slot while it stays listed, touching or not,
+//! so the contact loop reads and writes histories as contiguous lanes and
+//! no step moves them. A pair that separates simply evaluates as apart (the
+//! law then leaves it a fresh history: no force, T = 0, h = 0); a pair that
+//! touches for the first time gets the next free slot. At each list build
+//! the slots are laid out afresh, in list order, for the touching pairs.
 
 use glam::DVec3;
-use isopack_contact::ContactHistory;
+use isopack_contact::{ContactHistory, ForceLanes, HistoryLanes, LANES};
 use isopack_core::ContactRecord;
 
 use isopack_neighbors::NeighborPair;
@@ -14,36 +22,244 @@ pub(crate) const NO_CONTACT: ContactHistory = ContactHistory {
     overlap: 0.0,
 };
 
-/// Contact data, one entry per listed pair (same order as the pair list).
+/// One component per slot.
+type Column = Vec<f64>;
+
+/// The pairs of one chunk of the list, as columns, and their contact slots.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Contacts {
+    /// Beads i < j of each listed pair.
+    pub pair_i: Vec<u32>,
+    pub pair_j: Vec<u32>,
+    /// Image of j seen from i of each listed pair, in cell lengths.
+    pub image: [Column; 3],
+    /// Separation r_ij (x, y, z) of each listed pair at this evaluation, in
+    /// a, written by the geometry pass.
+    pub r: [Column; 3],
+    /// Slot of each listed pair; [`Self::unslotted`] for none.
+    pub slot: Vec<u32>,
+    /// Scratch of the geometry pass: the pairs touching without a slot
+    /// (room for every pair, and one more).
+    pub new: Vec<u32>,
+    /// The listed pair of each slot (index in the chunk).
+    pub pair: Vec<u32>,
+    /// Beads i < j of each slot.
+    pub i: Vec<u32>,
+    pub j: Vec<u32>,
+    /// History: elastic tangential force T (x, y, z), in a²P.
+    tangential: [Column; 3],
+    /// History: unit normal (x, y, z).
+    normal: [Column; 3],
+    /// History: deflection h, in a (0 once apart).
+    overlap: Column,
+    /// Elastic (Hertz) normal force N, in a²P.
+    elastic_normal: Column,
+    /// Total normal force (elastic + viscous, clamped ≥ 0), in a²P.
+    total_normal: Column,
+}
+
+/// A touching contact as the observables read it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Contact {
+    pub i: u32,
+    pub j: u32,
+    pub history: ContactHistory,
+    pub elastic_normal: f64,
+    pub total_normal: f64,
+}
+
+impl Contacts {
+    /// Slots in use.
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// Listed pairs in the chunk.
+    pub fn pairs(&self) -> usize {
+        self.slot.len()
+    }
+
+    /// The slot index meaning "none".
+    pub fn unslotted(&self) -> u32 {
+        u32::MAX
+    }
+
+    fn heap_bytes(&self) -> usize {
+        let columns = (self.image.iter())
+            .chain(&self.r)
+            .chain(&self.tangential)
+            .chain(&self.normal)
+            .chain([&self.overlap, &self.elastic_normal, &self.total_normal]);
+        let indices = [
+            &self.pair_i,
+            &self.pair_j,
+            &self.slot,
+            &self.new,
+            &self.pair,
+            &self.i,
+            &self.j,
+        ];
+        columns.map(Vec::capacity).sum::<usize>() * size_of::<f64>()
+            + indices.map(Vec::capacity).iter().sum::<usize>() * size_of::<u32>()
+    }
+
+    /// The listed pairs `pairs` and no slots; capacity for a slot per pair,
+    /// so that no evaluation allocates.
+    fn relisted(&mut self, pairs: &[NeighborPair]) {
+        let len = pairs.len();
+        self.pair_i.clear();
+        self.pair_i.extend(pairs.iter().map(|p| p.i));
+        self.pair_j.clear();
+        self.pair_j.extend(pairs.iter().map(|p| p.j));
+        for (c, column) in self.image.iter_mut().enumerate() {
+            column.clear();
+            column.extend(pairs.iter().map(|p| f64::from(p.image[c])));
+        }
+        for c in &mut self.r {
+            c.clear();
+            c.resize(len, 0.0);
+        }
+        self.slot.clear();
+        self.slot.resize(len, self.unslotted());
+        self.new.clear();
+        self.new.resize(len + 1, 0);
+        let columns = (self.tangential.iter_mut()).chain(&mut self.normal).chain([
+            &mut self.overlap,
+            &mut self.elastic_normal,
+            &mut self.total_normal,
+        ]);
+        for c in columns {
+            c.clear();
+            c.reserve(len);
+        }
+        for c in [&mut self.pair, &mut self.i, &mut self.j] {
+            c.clear();
+            c.reserve(len);
+        }
+    }
+
+    /// Gives chunk pair `k` the next slot, with history `h`.
+    pub fn open(&mut self, k: usize, h: &ContactHistory) {
+        self.slot[k] = self.len() as u32;
+        self.pair.push(k as u32);
+        self.i.push(self.pair_i[k]);
+        self.j.push(self.pair_j[k]);
+        for c in 0..3 {
+            self.tangential[c].push(h.tangential[c]);
+            self.normal[c].push(h.normal[c]);
+        }
+        self.overlap.push(h.overlap);
+        self.elastic_normal.push(0.0);
+        self.total_normal.push(0.0);
+    }
+
+    fn history(&self, s: usize) -> ContactHistory {
+        let column = |c: &[Column; 3]| DVec3::new(c[0][s], c[1][s], c[2][s]);
+        ContactHistory {
+            tangential: column(&self.tangential),
+            normal: column(&self.normal),
+            overlap: self.overlap[s],
+        }
+    }
+
+    /// The pairs whose last evaluation found them touching, in list order
+    /// (a NaN deflection, from a NaN position, is not touching).
+    pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
+        (self.slot.iter())
+            .filter(|&&s| s != self.unslotted() && self.overlap[s as usize] > 0.0)
+            .map(|&s| {
+                let s = s as usize;
+                Contact {
+                    i: self.i[s],
+                    j: self.j[s],
+                    history: self.history(s),
+                    elastic_normal: self.elastic_normal[s],
+                    total_normal: self.total_normal[s],
+                }
+            })
+    }
+
+    /// Loads the histories of the slots `start ..` (lanes past the end get
+    /// a fresh history).
+    #[inline(always)]
+    pub fn load_batch(&self, start: usize, history: &mut HistoryLanes<LANES>) {
+        for c in 0..3 {
+            history.tangential[c] = load_lanes(&self.tangential[c], start, 0.0);
+            history.normal[c] = load_lanes(&self.normal[c], start, NO_CONTACT.normal[c]);
+        }
+        history.overlap = load_lanes(&self.overlap, start, 0.0);
+    }
+
+    /// Stores the first `len` lanes of a batch's histories and normal forces
+    /// at slots `start ..`.
+    #[inline(always)]
+    pub fn store_batch(
+        &mut self,
+        start: usize,
+        len: usize,
+        history: &HistoryLanes<LANES>,
+        force: &ForceLanes<LANES>,
+    ) {
+        for c in 0..3 {
+            store_lanes(&mut self.tangential[c], start, &history.tangential[c], len);
+            store_lanes(&mut self.normal[c], start, &history.normal[c], len);
+        }
+        store_lanes(&mut self.overlap, start, &history.overlap, len);
+        store_lanes(&mut self.elastic_normal, start, &force.elastic_normal, len);
+        store_lanes(&mut self.total_normal, start, &force.normal, len);
+    }
+}
+
+/// Loads `LANES` values of `column` from `start`, `pad` past its end.
+#[inline(always)]
+pub(crate) fn load_lanes<T: Copy>(column: &[T], start: usize, pad: T) -> [T; LANES] {
+    match column.get(start..start + LANES) {
+        Some(full) => full.try_into().expect("LANES long"),
+        None => {
+            let mut lanes = [pad; LANES];
+            let rest = &column[start..];
+            lanes[..rest.len()].copy_from_slice(rest);
+            lanes
+        }
+    }
+}
+
+/// Stores the first `len` of `lanes` into `column` from `start`.
+#[inline(always)]
+fn store_lanes(column: &mut [f64], start: usize, lanes: &[f64; LANES], len: usize) {
+    if len == LANES {
+        column[start..start + LANES].copy_from_slice(lanes);
+    } else {
+        column[start..start + len].copy_from_slice(&lanes[..len]);
+    }
+}
+
+/// Contact data of the whole list: one [`Contacts`] per chunk of the contact
+/// loop (consecutive runs of pairs), and the scratch of a rebuild.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ContactStore {
-    /// Tangential force, normal and deflection at the last force evaluation.
-    pub history: Vec<ContactHistory>,
-    /// Elastic (Hertz) normal force N at the last force evaluation, in a²P.
-    pub elastic_normal: Vec<f64>,
-    /// Total normal force (elastic + viscous, clamped ≥ 0), in a²P.
-    pub total_normal: Vec<f64>,
-    /// Scratch: histories of touching pairs, sorted by (i, j), kept across a
-    /// rebuild.
+    pub chunks: Vec<Contacts>,
+    /// Histories of touching pairs, sorted by (i, j), kept across a rebuild.
     carry: Vec<(u32, u32, ContactHistory)>,
 }
 
 impl ContactStore {
     /// Heap memory held, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        self.history.capacity() * size_of::<ContactHistory>()
-            + (self.elastic_normal.capacity() + self.total_normal.capacity()) * size_of::<f64>()
+        self.chunks.iter().map(Contacts::heap_bytes).sum::<usize>()
             + self.carry.capacity() * size_of::<(u32, u32, ContactHistory)>()
     }
 
-    /// Keeps the histories of the touching pairs of `pairs` before the list
-    /// is rebuilt.
-    pub fn stash(&mut self, pairs: &[NeighborPair]) {
+    /// The touching contacts, in list order.
+    pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
+        self.chunks.iter().flat_map(Contacts::touching)
+    }
+
+    /// Keeps the histories of the touching pairs before the list is rebuilt.
+    pub fn stash(&mut self) {
         self.carry.clear();
-        for (p, h) in pairs.iter().zip(&self.history) {
-            if h.overlap > 0.0 {
-                self.carry.push((p.i, p.j, *h));
-            }
+        for c in self.chunks.iter().flat_map(Contacts::touching) {
+            self.carry.push((c.i, c.j, c.history));
         }
     }
 
@@ -64,24 +280,23 @@ impl ContactStore {
         }
     }
 
-    /// Lays out fresh arrays for the new list `pairs` and merges the stashed
-    /// histories into them, in linear time (both are sorted by (i, j)).
-    /// Stashed pairs absent from the new list are dropped.
-    pub fn restore(&mut self, pairs: &[NeighborPair]) {
-        let len = pairs.len();
-        self.history.clear();
-        self.history.resize(len, NO_CONTACT);
-        self.elastic_normal.clear();
-        self.elastic_normal.resize(len, 0.0);
-        self.total_normal.clear();
-        self.total_normal.resize(len, 0.0);
+    /// Lays the stashed histories onto the new list `pairs`, cut into
+    /// `chunks` chunks, in linear time (both are sorted by (i, j)). Stashed
+    /// pairs absent from the new list are dropped.
+    pub fn restore(&mut self, pairs: &[NeighborPair], chunks: usize) {
+        let chunk_len = pairs.len().div_ceil(chunks).max(1);
+        self.chunks.resize_with(chunks, Contacts::default);
+        for (c, contacts) in self.chunks.iter_mut().enumerate() {
+            let first = (c * chunk_len).min(pairs.len());
+            contacts.relisted(&pairs[first..(first + chunk_len).min(pairs.len())]);
+        }
         let mut k = 0;
-        for &(i, j, history) in &self.carry {
-            while k < len && (pairs[k].i, pairs[k].j) < (i, j) {
+        for (i, j, history) in &self.carry {
+            while k < pairs.len() && (pairs[k].i, pairs[k].j) < (*i, *j) {
                 k += 1;
             }
-            if k < len && (pairs[k].i, pairs[k].j) == (i, j) {
-                self.history[k] = history;
+            if k < pairs.len() && (pairs[k].i, pairs[k].j) == (*i, *j) {
+                self.chunks[k / chunk_len].open(k % chunk_len, history);
             }
         }
         self.carry.clear();
@@ -91,6 +306,7 @@ impl ContactStore {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use isopack_contact::set_lane;
 
     fn pair(i: u32, j: u32) -> NeighborPair {
         NeighborPair {
@@ -108,20 +324,55 @@ mod tests {
         }
     }
 
+    impl Contacts {
+        fn set_history(&mut self, s: usize, h: &ContactHistory) {
+            let mut lanes = HistoryLanes::<LANES>::default();
+            self.load_batch(s, &mut lanes);
+            set_lane(&mut lanes.tangential, 0, h.tangential);
+            set_lane(&mut lanes.normal, 0, h.normal);
+            lanes.overlap[0] = h.overlap;
+            self.store_batch(s, 1, &lanes, &ForceLanes::default());
+        }
+    }
+
+    fn tangentials(store: &ContactStore) -> Vec<(u32, u32, f64)> {
+        store
+            .touching()
+            .map(|c| (c.i, c.j, c.history.tangential.y))
+            .collect()
+    }
+
     #[test]
     fn histories_follow_their_pair_across_a_rebuild() {
         let old = [pair(0, 1), pair(0, 5), pair(2, 3), pair(4, 7)];
         let mut store = ContactStore::default();
-        store.restore(&old);
-        store.history[1] = touching(1.0);
-        store.history[2] = touching(2.0);
-        store.history[3] = touching(3.0);
-        store.stash(&old);
+        store.stash_records(&[], 1.0);
+        store.restore(&old, 2);
+        // Slots opened out of list order, as contacts form.
+        store.chunks[1].open(1, &touching(3.0));
+        store.chunks[0].open(1, &touching(1.0));
+        store.chunks[1].open(0, &touching(2.0));
+        store.chunks[0].open(0, &NO_CONTACT);
+        assert_eq!(tangentials(&store), [(0, 5, 1.0), (2, 3, 2.0), (4, 7, 3.0)]);
+        store.stash();
         // (2, 3) left the list; (0, 5) and (4, 7) moved; new pairs appeared.
         let new = [pair(0, 2), pair(0, 5), pair(1, 9), pair(4, 7), pair(6, 8)];
-        store.restore(&new);
-        let t: Vec<f64> = store.history.iter().map(|h| h.tangential.y).collect();
-        assert_eq!(t, [0.0, 1.0, 0.0, 3.0, 0.0]);
-        assert_eq!(store.elastic_normal.len(), new.len());
+        store.restore(&new, 1);
+        assert_eq!(tangentials(&store), [(0, 5, 1.0), (4, 7, 3.0)]);
+        let none = u32::MAX;
+        assert_eq!(store.chunks[0].slot, [none, 0, none, 1, none]);
+        assert_eq!(store.chunks[0].j, [5, 7]);
+    }
+
+    #[test]
+    fn a_separated_slot_is_not_touching() {
+        let pairs = [pair(0, 1), pair(0, 2)];
+        let mut store = ContactStore::default();
+        store.restore(&pairs, 1);
+        let contacts = &mut store.chunks[0];
+        contacts.open(1, &touching(1.0));
+        contacts.open(0, &touching(2.0));
+        contacts.set_history(1, &NO_CONTACT);
+        assert_eq!(tangentials(&store), [(0, 2, 1.0)]);
     }
 }

@@ -4,12 +4,14 @@
 
 use glam::DVec3;
 use isopack_contact::{
-    lane, set_lane, ContactHistory, ForceLanes, HertzMindlin, HistoryLanes, KinematicsLanes, LANES,
+    lane, set_lane, ForceLanes, HertzMindlin, HistoryLanes, KinematicsLanes, LANES,
 };
 use rayon::prelude::*;
 
-use crate::contacts::{ContactStore, NO_CONTACT};
-use isopack_neighbors::NeighborPair;
+use crate::contacts::{load_lanes, ContactStore, Contacts, NO_CONTACT};
+
+#[cfg(target_arch = "x86_64")]
+mod simd;
 
 /// Read-only bead and cell state seen by the contact loop.
 pub(crate) struct BeadView<'a> {
@@ -37,29 +39,12 @@ pub(crate) struct Accumulator {
     pub virial: DVec3,
     /// Deepest contact seen: (i, j, h).
     pub deepest: (u32, u32, f64),
-    /// Indices in the chunk of the touching pairs, ascending: those of this
-    /// evaluation, then those of the previous one (to forget separations).
-    touching: TouchList,
-    was_touching: TouchList,
-    /// The list was rebuilt since the last evaluation: `was_touching` must
-    /// be read off the restored histories.
-    relisted: bool,
 }
 
 impl Accumulator {
-    /// Sizes the buffers for a new list of `pairs` pairs (called at each
-    /// list build), so that evaluations do not allocate.
-    pub fn relisted(&mut self, pairs: usize) {
-        self.touching.relisted(pairs);
-        self.was_touching.relisted(pairs);
-        self.relisted = true;
-    }
-
     /// Heap memory held, in bytes.
     pub fn heap_bytes(&self) -> usize {
         (self.force.capacity() + self.torque.capacity()) * size_of::<DVec3>()
-            + (self.touching.slots.capacity() + self.was_touching.slots.capacity())
-                * size_of::<u32>()
     }
 
     fn reset(&mut self, n: usize) {
@@ -72,72 +57,44 @@ impl Accumulator {
     }
 }
 
-/// The pairs of one chunk and their contact data.
-struct PairChunk<'a> {
-    pairs: &'a [NeighborPair],
-    history: &'a mut [ContactHistory],
-    elastic_normal: &'a mut [f64],
-    total_normal: &'a mut [f64],
-}
-
-/// Evaluates all contacts into `acc` (one per chunk, at least one), splitting
-/// the pairs into `acc.len()` contiguous chunks run on the current rayon
-/// pool.
+/// Evaluates all contacts into `acc` (one per chunk of the store, at least
+/// one), the chunks run on the current rayon pool.
 /// Chunk outputs are kept apart so the result does not depend on scheduling.
 pub(crate) fn evaluate_contacts(
     law: &HertzMindlin,
     view: &BeadView<'_>,
-    pairs: &[NeighborPair],
     store: &mut ContactStore,
     acc: &mut [Accumulator],
 ) {
     let n = view.s.len();
-    let chunk_len = pairs.len().div_ceil(acc.len()).max(1);
     let frictional = law.friction().is_frictional();
     acc.iter_mut().for_each(|a| a.reset(n));
-    let run = |chunk: PairChunk<'_>, acc: &mut Accumulator| {
+    if n == 0 {
+        return;
+    }
+    let run = |contacts: &mut Contacts, acc: &mut Accumulator| {
         if frictional {
-            accumulate::<true>(law, view, chunk, acc);
+            accumulate::<true>(law, view, contacts, acc);
         } else {
-            accumulate::<false>(law, view, chunk, acc);
+            accumulate::<false>(law, view, contacts, acc);
         }
     };
     if acc.len() == 1 {
-        let chunk = PairChunk {
-            pairs,
-            history: &mut store.history,
-            elastic_normal: &mut store.elastic_normal,
-            total_normal: &mut store.total_normal,
-        };
-        run(chunk, &mut acc[0]);
+        run(&mut store.chunks[0], &mut acc[0]);
     } else {
-        (
-            pairs.par_chunks(chunk_len),
-            store.history.par_chunks_mut(chunk_len),
-            store.elastic_normal.par_chunks_mut(chunk_len),
-            store.total_normal.par_chunks_mut(chunk_len),
-            acc.par_iter_mut(),
-        )
+        (store.chunks.par_iter_mut(), acc.par_iter_mut())
             .into_par_iter()
-            .for_each(|(pairs, history, elastic_normal, total_normal, acc)| {
-                let chunk = PairChunk {
-                    pairs,
-                    history,
-                    elastic_normal,
-                    total_normal,
-                };
-                run(chunk, acc);
-            });
+            .for_each(|(contacts, acc)| run(contacts, acc));
     }
 }
 
 /// The loop over one chunk: the geometry of every listed pair gives the
-/// touching ones; their histories are forgotten when they separate; then
-/// the touching pairs go through the contact law [`LANES`] at a time, as
-/// structures of arrays the compiler vectorises (AVX-512 where the processor
-/// has it, chosen at run time; the same bits either way, see
-/// `isopack_contact::update_lanes`). `FRICTION = false` skips slip, spin
-/// and torques (µ = 0).
+/// separations and the pairs touching for the first time since the list
+/// build, which get slots; then the slots go through the contact law
+/// [`LANES`] at a time, as structures of arrays the compiler vectorises
+/// (AVX-512 where the processor has it, chosen at run time; the same bits
+/// either way, see `isopack_contact::update_lanes`). `FRICTION = false`
+/// skips slip, spin and torques (µ = 0).
 #[allow(
     unsafe_code,
     reason = "calling the AVX-512 build needs the run-time check"
@@ -145,127 +102,160 @@ pub(crate) fn evaluate_contacts(
 fn accumulate<const FRICTION: bool>(
     law: &HertzMindlin,
     view: &BeadView<'_>,
-    chunk: PairChunk<'_>,
+    contacts: &mut Contacts,
     acc: &mut Accumulator,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the processor has AVX-512F, checked just above.
-        unsafe { accumulate_avx512::<FRICTION>(law, view, chunk, acc) };
+        unsafe { accumulate_avx512::<FRICTION>(law, view, contacts, acc) };
         return;
     }
-    accumulate_portable::<FRICTION>(law, view, chunk, acc);
+    accumulate_on::<FRICTION, false>(law, view, contacts, acc);
 }
 
-/// [`accumulate_portable`] compiled for AVX-512F: everything it calls is
-/// `#[inline(always)]`, so all of it is. (A generic dispatcher taking the
-/// loop as a closure or a trait object was tried: the compiler then left the
-/// lane loops scalar, and the step took twice as long.)
+/// [`accumulate_on`] compiled for AVX-512F, with the gathers of [`simd`]:
+/// everything it calls is inlined, so all of it is compiled so. (A generic
+/// dispatcher taking the loop as a closure or a trait object was tried: the
+/// compiler then left the lane loops scalar, and the step took twice as
+/// long.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn accumulate_avx512<const FRICTION: bool>(
     law: &HertzMindlin,
     view: &BeadView<'_>,
-    chunk: PairChunk<'_>,
+    contacts: &mut Contacts,
     acc: &mut Accumulator,
 ) {
-    accumulate_portable::<FRICTION>(law, view, chunk, acc);
+    accumulate_on::<FRICTION, true>(law, view, contacts, acc);
 }
 
+/// The loop over one chunk; `AVX512 = true` only when called from
+/// [`accumulate_avx512`].
 #[inline(always)]
-fn accumulate_portable<const FRICTION: bool>(
+fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
     law: &HertzMindlin,
     view: &BeadView<'_>,
-    chunk: PairChunk<'_>,
+    contacts: &mut Contacts,
     acc: &mut Accumulator,
 ) {
-    let mut chunk = chunk;
-    if std::mem::take(&mut acc.relisted) {
-        acc.was_touching.read_off(chunk.history);
+    let new = find::<AVX512>(view, contacts);
+    for m in 0..new {
+        let k = contacts.new[m] as usize;
+        contacts.open(k, &NO_CONTACT);
     }
-    acc.touching.find(view, chunk.pairs);
-    for_each_separated(acc.was_touching.as_slice(), acc.touching.as_slice(), |k| {
-        chunk.history[k] = NO_CONTACT;
-        chunk.elastic_normal[k] = 0.0;
-        chunk.total_normal[k] = 0.0;
-    });
     let mut batch = Batch::default();
-    let touching = std::mem::take(&mut acc.touching);
-    for ks in touching.as_slice().chunks(LANES) {
-        batch.gather::<FRICTION>(view, chunk.pairs, chunk.history, ks);
+    let mut sums = LaneSums::default();
+    for start in (0..contacts.len()).step_by(LANES) {
+        batch.gather::<FRICTION, AVX512>(view, contacts, start);
         batch.evaluate::<FRICTION>(law, view);
-        batch.scatter::<FRICTION>(ks, &mut chunk, acc);
+        batch.scatter::<FRICTION>(contacts, start, acc);
+        sums.add(&batch, start);
     }
-    // The lists trade places: this evaluation's is the next one's `was`.
-    acc.touching = std::mem::replace(&mut acc.was_touching, touching);
+    sums.reduce_into(contacts, acc);
 }
 
-/// Separation vector r_ij = L (s_j − s_i + image), in a.
-#[inline(always)]
-fn separation(view: &BeadView<'_>, p: &NeighborPair) -> DVec3 {
-    view.lengths * (view.s[p.j as usize] - view.s[p.i as usize] + p.image_shift())
+/// Per-lane running sums of the virial and per-lane deepest contacts,
+/// reduced once per evaluation: summing lane by lane into one total would
+/// chain every addition on the previous one. Lanes past the end of the
+/// slots carry no force and no deflection, so they add nothing.
+#[derive(Debug)]
+struct LaneSums {
+    virial: [[f64; LANES]; 3],
+    /// Deepest deflection seen in each lane, and its slot.
+    deepest: [f64; LANES],
+    deepest_slot: [usize; LANES],
 }
 
-/// Indices in a chunk of the touching pairs, ascending. The slots are sized
-/// at each list build so that the geometry pass can write without checks of
-/// its own and without allocating.
-#[derive(Debug, Clone, Default)]
-struct TouchList {
-    slots: Vec<u32>,
-    len: usize,
+impl Default for LaneSums {
+    fn default() -> Self {
+        LaneSums {
+            virial: [[0.0; LANES]; 3],
+            deepest: [0.0; LANES],
+            deepest_slot: [0; LANES],
+        }
+    }
 }
 
-impl TouchList {
-    fn relisted(&mut self, pairs: usize) {
-        self.slots.clear();
-        self.slots.resize(pairs + 1, 0);
-        self.len = 0;
-    }
-
-    fn as_slice(&self) -> &[u32] {
-        &self.slots[..self.len]
-    }
-
-    /// Geometry pass: the touching pairs (|r_ij| < a), by a branch-free
-    /// compaction (whether a listed pair touches is a coin toss the branch
-    /// predictor loses). A NaN separation counts as touching, so that the
-    /// NaN reaches the forces and the next kick reports it.
+impl LaneSums {
     #[inline(always)]
-    fn find(&mut self, view: &BeadView<'_>, pairs: &[NeighborPair]) {
-        let mut len = 0;
-        for (k, p) in pairs.iter().enumerate() {
-            self.slots[len] = k as u32;
-            let apart = separation(view, p).length_squared() >= 1.0;
-            len += usize::from(!apart);
+    fn add(&mut self, batch: &Batch, start: usize) {
+        for c in 0..3 {
+            for l in 0..LANES {
+                self.virial[c][l] += batch.virial[c][l];
+            }
         }
-        self.len = len;
+        for l in 0..LANES {
+            let overlap = batch.kinematics.overlap[l];
+            let deeper = overlap > self.deepest[l];
+            self.deepest[l] = if deeper { overlap } else { self.deepest[l] };
+            self.deepest_slot[l] = if deeper {
+                start + l
+            } else {
+                self.deepest_slot[l]
+            };
+        }
     }
 
-    /// Rebuilds the list from restored histories (after a list build).
-    fn read_off(&mut self, history: &[ContactHistory]) {
-        self.len = 0;
-        for (k, h) in history.iter().enumerate() {
-            self.slots[self.len] = k as u32;
-            self.len += usize::from(h.overlap > 0.0);
+    /// Adds the lanes in lane order; the deepest contact is the first lane's
+    /// of the deepest deflection.
+    fn reduce_into(&self, contacts: &Contacts, acc: &mut Accumulator) {
+        for l in 0..LANES {
+            acc.virial += lane(&self.virial, l);
+            if self.deepest[l] > acc.deepest.2 {
+                let s = self.deepest_slot[l];
+                acc.deepest = (contacts.i[s], contacts.j[s], self.deepest[l]);
+            }
         }
     }
 }
 
-/// Calls `forget` on each pair touching at the previous evaluation (`was`)
-/// and not now (`now`); both ascending.
+/// Geometry pass: the separation r_ij = L (s_j − s_i + image) of every
+/// listed pair (`view.s` not empty), and in `contacts.new` the pairs that
+/// touch (|r_ij| < a) without a slot, ascending; returns how many. With
+/// `AVX512`, eight pairs at a time ([`simd::find_avx512`]); the same bits
+/// either way.
 #[inline(always)]
-fn for_each_separated(was: &[u32], now: &[u32], mut forget: impl FnMut(usize)) {
-    let mut now = now.iter().peekable();
-    for &k in was {
-        while now.next_if(|&&m| m < k).is_some() {}
-        if now.peek() != Some(&&k) {
-            forget(k as usize);
-        }
+#[allow(
+    unsafe_code,
+    reason = "the AVX-512 build, called only from accumulate_avx512"
+)]
+fn find<const AVX512: bool>(view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if AVX512 {
+        // SAFETY: `AVX512` is set only in `accumulate_avx512`, which runs
+        // after the processor was found to have AVX-512F.
+        return unsafe { simd::find_avx512(view, contacts) };
     }
+    find_from(view, contacts, 0, 0)
 }
 
-/// Up to [`LANES`] touching pairs on their way through the law, as
-/// structures of arrays.
+/// [`find`] one pair at a time, from pair `first`, with `new` pairs found
+/// before it; branch-free (whether a listed pair touches is a coin toss the
+/// branch predictor loses). A NaN separation counts as touching, so that
+/// the NaN reaches the forces and the next kick reports it.
+#[inline(always)]
+fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new: usize) -> usize {
+    let unslotted = contacts.unslotted();
+    for k in first..contacts.pairs() {
+        let (i, j) = (contacts.pair_i[k] as usize, contacts.pair_j[k] as usize);
+        let image = DVec3::new(
+            contacts.image[0][k],
+            contacts.image[1][k],
+            contacts.image[2][k],
+        );
+        let r = view.lengths * (view.s[j] - view.s[i] + image);
+        (contacts.r[0][k], contacts.r[1][k], contacts.r[2][k]) = (r.x, r.y, r.z);
+        contacts.new[new] = k as u32;
+        let apart = r.length_squared() >= 1.0;
+        let touching = !apart;
+        new += usize::from(touching & (contacts.slot[k] == unslotted));
+    }
+    new
+}
+
+/// Up to [`LANES`] contacts on their way through the law, as structures of
+/// arrays.
 #[derive(Debug, Default)]
 struct Batch {
     i: [u32; LANES],
@@ -288,30 +278,62 @@ struct Batch {
 }
 
 impl Batch {
-    /// Loads the pairs `ks` of the chunk; unused lanes get two beads apart
-    /// (no force).
+    /// Loads the slots `start ..` of the chunk; lanes past the end get two
+    /// beads apart (no force). With `AVX512`, the loads through pair and
+    /// bead indices are gathers ([`simd::gather_avx512`]), same bits.
     #[inline(always)]
-    fn gather<const FRICTION: bool>(
+    #[allow(
+        unsafe_code,
+        reason = "the AVX-512 build, called only from accumulate_avx512"
+    )]
+    fn gather<const FRICTION: bool, const AVX512: bool>(
         &mut self,
         view: &BeadView<'_>,
-        pairs: &[NeighborPair],
-        history: &[ContactHistory],
-        ks: &[u32],
+        contacts: &Contacts,
+        start: usize,
     ) {
-        for (l, &k) in ks.iter().enumerate() {
-            let p = &pairs[k as usize];
-            let (i, j) = (p.i as usize, p.j as usize);
-            (self.i[l], self.j[l]) = (p.i, p.j);
-            set_lane(&mut self.r, l, separation(view, p));
+        self.i = load_lanes(&contacts.i, start, 0);
+        self.j = load_lanes(&contacts.j, start, 0);
+        // Lanes past the end read the last pair, then are set apart.
+        let last_pair = contacts.pairs() as u32 - 1;
+        let pair = load_lanes(&contacts.pair, start, last_pair);
+        #[cfg(target_arch = "x86_64")]
+        if AVX512 {
+            // SAFETY: as in `find`; `pair` and the bead indices are in range.
+            unsafe { simd::gather_avx512::<FRICTION>(self, view, contacts, &pair) };
+        } else {
+            self.load::<FRICTION>(view, contacts, &pair);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.load::<FRICTION>(view, contacts, &pair);
+        let used = contacts.len() - start;
+        for l in used.min(LANES)..LANES {
+            set_lane(&mut self.r, l, DVec3::new(2.0, 0.0, 0.0));
+        }
+        contacts.load_batch(start, &mut self.history);
+    }
+
+    /// The separations of the pairs `pair` and the velocities and spins of
+    /// their beads (lanes `i`, `j`), one lane at a time.
+    #[inline(always)]
+    fn load<const FRICTION: bool>(
+        &mut self,
+        view: &BeadView<'_>,
+        contacts: &Contacts,
+        pair: &[u32; LANES],
+    ) {
+        for (lanes, column) in self.r.iter_mut().zip(&contacts.r) {
+            for (r, &p) in lanes.iter_mut().zip(pair) {
+                *r = column[p as usize];
+            }
+        }
+        for l in 0..LANES {
+            let (i, j) = (self.i[l] as usize, self.j[l] as usize);
             let velocity = view.lengths * (view.sdot[i] - view.sdot[j]);
             set_lane(&mut self.bead_velocity, l, velocity);
             if FRICTION {
                 set_lane(&mut self.spin, l, view.omega[i] + view.omega[j]);
             }
-            self.history.set(l, &history[k as usize]);
-        }
-        for l in ks.len()..LANES {
-            set_lane(&mut self.r, l, DVec3::new(2.0, 0.0, 0.0));
         }
     }
 
@@ -354,21 +376,19 @@ impl Batch {
         }
     }
 
-    /// Stores the histories and normal forces of the pairs `ks` and adds
-    /// their forces, torques and virial, in the order of `ks`.
+    /// Stores the histories and normal forces of the contacts `start ..`
+    /// and adds their forces and torques to the beads, in slot order.
     #[inline(always)]
     fn scatter<const FRICTION: bool>(
         &self,
-        ks: &[u32],
-        chunk: &mut PairChunk<'_>,
+        contacts: &mut Contacts,
+        start: usize,
         acc: &mut Accumulator,
     ) {
-        for (l, &k) in ks.iter().enumerate() {
-            let k = k as usize;
+        let len = (contacts.len() - start).min(LANES);
+        contacts.store_batch(start, len, &self.history, &self.force);
+        for l in 0..len {
             let (i, j) = (self.i[l] as usize, self.j[l] as usize);
-            chunk.history[k] = self.history.get(l);
-            chunk.elastic_normal[k] = self.force.elastic_normal[l];
-            chunk.total_normal[k] = self.force.normal[l];
             let on_j = lane(&self.on_j, l);
             acc.force[j] += on_j;
             acc.force[i] -= on_j;
@@ -376,11 +396,6 @@ impl Batch {
                 let torque = lane(&self.torque, l);
                 acc.torque[i] += torque;
                 acc.torque[j] += torque;
-            }
-            acc.virial += lane(&self.virial, l);
-            let overlap = self.kinematics.overlap[l];
-            if overlap > acc.deepest.2 {
-                acc.deepest = (self.i[l], self.j[l], overlap);
             }
         }
     }
@@ -405,7 +420,7 @@ mod tests {
     /// histories carried from one to the next, and returns everything the
     /// loop writes, formatted bit for bit.
     fn evaluations(
-        accumulate_with: fn(&HertzMindlin, &BeadView<'_>, PairChunk<'_>, &mut Accumulator),
+        accumulate_with: fn(&HertzMindlin, &BeadView<'_>, &mut Contacts, &mut Accumulator),
     ) -> Vec<String> {
         let n = 300;
         let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -422,9 +437,8 @@ mod tests {
         let mut list = VerletList::new(1.0, 0.1).expect("list");
         list.build(&cell, &s).expect("build");
         let mut store = ContactStore::default();
-        store.restore(list.pairs());
+        store.restore(list.pairs(), 1);
         let mut acc = Accumulator::default();
-        acc.relisted(list.pairs().len());
         let mut out = Vec::new();
         for step in 0..3 {
             let view = BeadView {
@@ -436,16 +450,10 @@ mod tests {
                 dt: 1e-2 * f64::from(step),
             };
             acc.reset(n);
-            let chunk = PairChunk {
-                pairs: list.pairs(),
-                history: &mut store.history,
-                elastic_normal: &mut store.elastic_normal,
-                total_normal: &mut store.total_normal,
-            };
-            accumulate_with(&law, &view, chunk, &mut acc);
+            accumulate_with(&law, &view, &mut store.chunks[0], &mut acc);
             out.push(format!(
                 "{:?} {:?} {:?} {:?} {:?}",
-                acc.force, acc.torque, acc.virial, acc.deepest, store.history
+                acc.force, acc.torque, acc.virial, acc.deepest, store.chunks[0]
             ));
         }
         out
@@ -459,15 +467,18 @@ mod tests {
             eprintln!("no AVX-512 on this processor: nothing to compare");
             return;
         }
-        let portable = evaluations(accumulate_portable::<true>);
-        let avx512 = evaluations(|law, view, chunk, acc| {
+        let portable = evaluations(accumulate_on::<true, false>);
+        let avx512 = evaluations(|law, view, contacts, acc| {
             // SAFETY: AVX-512F was detected above.
             #[allow(unsafe_code, reason = "the AVX-512 build needs the run-time check")]
             unsafe {
-                accumulate_avx512::<true>(law, view, chunk, acc);
+                accumulate_avx512::<true>(law, view, contacts, acc);
             }
         });
-        assert!(portable[0].contains("overlap: 0.0"), "some pairs are apart");
+        assert!(
+            portable[2].contains("tangential: [["),
+            "contacts are recorded"
+        );
         assert_eq!(portable, avx512);
     }
 }

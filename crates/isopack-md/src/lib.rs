@@ -60,4 +60,6 @@ pub use params::{
     CellControl, ExternalForce, MdParams, StressControl, TimeStep, DEFAULT_TIME_STEP_FRACTION,
     STIFF_CONTACT_FORCE_RATIO,
 };
-pub use workload::{compressed_random_packing, dense_frictional_workload, random_loose_packing};
+pub use workload::{
+    compressed_random_packing, dense_frictional_workload, in_spatial_order, random_loose_packing,
+};

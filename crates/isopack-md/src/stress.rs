@@ -11,10 +11,9 @@
 //! cell carries no kinetic stress.
 
 use glam::{DMat3, DVec3};
-use isopack_contact::ContactHistory;
 
+use crate::contacts::Contact;
 use crate::params::StressControl;
-use isopack_neighbors::NeighborPair;
 
 /// Stress control resolved for one packing: prescribed stresses, the cell
 /// mass and the strain-rate cap in 1/τ.
@@ -50,43 +49,26 @@ impl CellDynamics {
     }
 }
 
-/// Σ_{i<j} F_ij ⊗ r_ij (entry (α, β) = F^α r^β) over the touching pairs, with
-/// the normal force of pair k taken from `normal_force[k]`; also returns the
-/// number of touching pairs. The branch is `n (a − h)` from the history,
-/// which holds the geometry of the last force evaluation.
+/// Σ_{i<j} F_ij ⊗ r_ij (entry (α, β) = F^α r^β) over `contacts`, with the
+/// normal force chosen by `normal_force`. The branch is `n (a − h)` from the
+/// history, which holds the geometry of the last force evaluation.
 pub(crate) fn contact_virial(
-    pairs: &[NeighborPair],
-    history: &[ContactHistory],
-    normal_force: &[f64],
-) -> (DMat3, usize) {
+    contacts: impl Iterator<Item = Contact>,
+    normal_force: impl Fn(&Contact) -> f64,
+) -> DMat3 {
     let mut virial = DMat3::ZERO;
-    let mut contacts = 0;
-    for (_, h, &n) in touching(pairs, history, normal_force) {
-        let force = h.normal * n + h.tangential;
+    for c in contacts {
+        let h = &c.history;
+        let force = h.normal * normal_force(&c) + h.tangential;
         let branch = h.normal * (1.0 - h.overlap);
         virial += outer(force, branch);
-        contacts += 1;
     }
-    (virial, contacts)
+    virial
 }
 
 /// Σ_i v_i ⊗ v_i (m = 1).
 pub(crate) fn kinetic_tensor(velocities: impl Iterator<Item = DVec3>) -> DMat3 {
     velocities.fold(DMat3::ZERO, |acc, v| acc + outer(v, v))
-}
-
-/// The touching pairs with their history and the chosen normal force.
-pub(crate) fn touching<'a>(
-    pairs: &'a [NeighborPair],
-    history: &'a [ContactHistory],
-    normal_force: &'a [f64],
-) -> impl Iterator<Item = (&'a NeighborPair, &'a ContactHistory, &'a f64)> {
-    pairs
-        .iter()
-        .zip(history)
-        .zip(normal_force)
-        .filter(|((_, h), _)| h.overlap > 0.0)
-        .map(|((p, h), n)| (p, h, n))
 }
 
 /// Matrix with entry (α, β) = a^α b^β.

@@ -3,7 +3,10 @@ use std::path::{Path, PathBuf};
 use isopack_core::{fcc_edge_cells, Beads, Material, Packing, ParamError};
 use isopack_ed::{HardSpheres, MeltParams, Thermal};
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
-use isopack_md::{CellControl, Equilibrium, Md, MdParams, Observation, RunOutcome, StressControl};
+use isopack_md::{
+    in_spatial_order, CellControl, Equilibrium, Md, MdParams, Observation, RunOutcome,
+    StressControl,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::{step_key, PrepError, Procedure, Step};
@@ -247,13 +250,14 @@ fn melt(
     let mut gas = HardSpheres::fcc(k, phi, thermal).map_err(ed_error)?;
     let report = gas.melt(&MeltParams::default()).map_err(ed_error)?;
     let state = gas.state().rescaled_to_unit_diameter().map_err(ed_error)?;
-    let packing = Packing {
+    // Melting scattered the lattice order; spatial labels speed up the MD.
+    let packing = in_spatial_order(Packing {
         cell: state.cell,
         diameter: 1.0,
         beads: Beads::at_rest(state.positions),
         contacts: Vec::new(),
         material,
-    };
+    });
     let outcome = StepOutcome::Gas {
         collisions_per_bead: report.run.collisions_per_bead,
         order_parameter: report.order_history.last().copied().unwrap_or(f64::NAN),

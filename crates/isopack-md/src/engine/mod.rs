@@ -277,42 +277,60 @@ impl Md {
     /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
     /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
     /// a displacement per step beyond half the skin.
+    ///
+    /// The loops have no early exit, so they run at the speed of their
+    /// arithmetic: a check fails rarely, and then a second pass names the
+    /// bead. The kinetic sum runs in two interleaved partial sums (even and
+    /// odd beads), which halves its chain of dependent additions.
     fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
         let l = self.cell.lengths();
         let inv_l = 1.0 / l;
-        let frictional = self.law.friction().is_frictional();
         let limit = 0.5 * self.params.skin / self.dt;
         let limit2 = limit * limit;
-        let mut kinetic = DVec3::ZERO;
         let acc = &self.acc[0];
-        let mut too_fast = None;
-        for (b, (v, m)) in self.sdot.iter_mut().zip(&self.mobility).enumerate() {
-            *v += (h * m) * acc.force[b] * inv_l;
+        let mut kinetic = [DVec3::ZERO; 2];
+        let mut too_fast = false;
+        let beads = self
+            .sdot
+            .iter_mut()
+            .zip(self.mobility.iter().zip(&acc.force));
+        for (b, (v, (m, f))) in beads.enumerate() {
+            *v += (h * m) * *f * inv_l;
             let real = *v * l;
             let v2 = real * real;
-            kinetic += v2;
-            // Catches NaN as well as speeding beads.
-            if v2.element_sum().is_nan() || v2.element_sum() > limit2 {
-                too_fast = Some((b, real));
-                break;
-            }
+            kinetic[b & 1] += v2;
+            // Not within the limit: catches NaN as well as speeding beads.
+            let within = v2.element_sum() <= limit2;
+            too_fast |= !within;
         }
-        if let Some((b, real)) = too_fast {
-            return Err(self.speed_error(b, real));
+        if too_fast {
+            let speeding = |v: &DVec3| {
+                let within = (*v * l).length_squared() <= limit2;
+                !within
+            };
+            let b = self.sdot.iter().position(speeding).unwrap_or_default();
+            return Err(self.speed_error(b, self.sdot[b] * l));
         }
-        if frictional {
+        if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            for (b, (w, m)) in self.omega.iter_mut().zip(&self.mobility).enumerate() {
-                *w += (hi * m) * acc.torque[b];
-                if !w.is_finite() {
-                    return Err(MdError::NonFinite {
-                        step: self.step,
-                        bead: b as u32,
-                    });
-                }
+            let mut finite = true;
+            for (w, (m, t)) in self
+                .omega
+                .iter_mut()
+                .zip(self.mobility.iter().zip(&acc.torque))
+            {
+                *w += (hi * m) * *t;
+                finite &= w.is_finite();
+            }
+            if !finite {
+                let b = self.omega.iter().position(|w| !w.is_finite());
+                return Err(MdError::NonFinite {
+                    step: self.step,
+                    bead: b.unwrap_or_default() as u32,
+                });
             }
         }
-        Ok(kinetic)
+        Ok(kinetic[0] + kinetic[1])
     }
 
     fn speed_error(&self, bead: usize, velocity: DVec3) -> MdError {
@@ -365,7 +383,7 @@ impl Md {
 
     /// Rebuilds the list, carrying the histories over.
     fn rebuild_neighbors(&mut self) -> Result<(), MdError> {
-        self.store.stash(self.neighbors.pairs());
+        self.store.stash();
         self.relist()
     }
 
@@ -382,9 +400,7 @@ impl Md {
                 source,
             })?;
         let pairs = self.neighbors.pairs();
-        self.store.restore(pairs);
-        let per_chunk = pairs.len().div_ceil(self.acc.len());
-        self.acc.iter_mut().for_each(|a| a.relisted(per_chunk));
+        self.store.restore(pairs, self.acc.len());
         Ok(())
     }
 
@@ -399,11 +415,10 @@ impl Md {
             omega: &self.omega,
             dt,
         };
-        let pairs = self.neighbors.pairs();
         let (law, store, acc) = (&self.law, &mut self.store, &mut self.acc);
         match &self.pool {
-            None => evaluate_contacts(law, &view, pairs, store, acc),
-            Some(pool) => pool.install(|| evaluate_contacts(law, &view, pairs, store, acc)),
+            None => evaluate_contacts(law, &view, store, acc),
+            Some(pool) => pool.install(|| evaluate_contacts(law, &view, store, acc)),
         }
         let (first, rest) = self.acc.split_at_mut(1);
         let total = &mut first[0];

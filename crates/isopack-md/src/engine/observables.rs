@@ -8,7 +8,7 @@ use super::{Md, MOMENT_OF_INERTIA};
 use crate::equilibrium::{EquilibriumState, Observation};
 use crate::forces::Accumulator;
 use crate::params::ExternalForce;
-use crate::stress::{contact_virial, kinetic_tensor, touching};
+use crate::stress::{contact_virial, kinetic_tensor};
 
 impl Md {
     /// The current packing: positions wrapped into the cell, velocities
@@ -16,19 +16,15 @@ impl Md {
     /// contacts sorted by (i, j) with their elastic N and tangential T.
     pub fn packing(&self) -> Packing {
         let lengths = self.cell.lengths();
-        let contacts = touching(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        )
-        .map(|(p, h, &n)| ContactRecord {
-            i: p.i,
-            j: p.j,
-            branch: h.normal * (1.0 - h.overlap),
-            normal_force: n,
-            tangential: h.tangential,
-        })
-        .collect();
+        let contacts = (self.store.touching())
+            .map(|c| ContactRecord {
+                i: c.i,
+                j: c.j,
+                branch: c.history.normal * (1.0 - c.history.overlap),
+                normal_force: c.elastic_normal,
+                tangential: c.history.tangential,
+            })
+            .collect();
         Packing {
             cell: self.cell,
             diameter: 1.0,
@@ -77,21 +73,13 @@ impl Md {
     /// part (velocities relative to the affine motion) plus contact part
     /// with the total (elastic + viscous) contact forces.
     pub fn stress(&self) -> DMat3 {
-        let (virial, _) = contact_virial(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.total_normal,
-        );
+        let virial = contact_virial(self.store.touching(), |c| c.total_normal);
         virial / self.cell.volume() + self.kinetic_stress()
     }
 
     /// Elastic contact part of eq. 8 (Hertz N and elastic T only), in P.
     pub fn elastic_stress(&self) -> DMat3 {
-        let (virial, _) = contact_virial(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        );
+        let virial = contact_virial(self.store.touching(), |c| c.elastic_normal);
         virial / self.cell.volume()
     }
 
@@ -131,13 +119,9 @@ impl Md {
     /// Elastic energy of the contacts, `Σ (2/15)Ẽ√a h^{5/2} + T²/(2K_T)`
     /// (eq. 24 and A1), in Pa³ (the PΩ term of eq. 24 is not included).
     pub fn elastic_energy(&self) -> f64 {
-        touching(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        )
-        .map(|(_, h, _)| self.law.elastic_energy(h.overlap, h.tangential))
-        .sum()
+        (self.store.touching())
+            .map(|c| (self.law).elastic_energy(c.history.overlap, c.history.tangential))
+            .sum()
     }
 
     /// Total linear momentum `Σ m L ṡ`, in m a/τ.
@@ -176,19 +160,17 @@ impl Md {
         for ExternalForce { bead, force } in &self.params.external_forces {
             self.scratch_force[*bead as usize] += *force;
         }
-        for (p, h, &n) in touching(
-            self.neighbors.pairs(),
-            &self.store.history,
-            &self.store.elastic_normal,
-        ) {
+        for c in self.store.touching() {
+            let (h, n) = (&c.history, c.elastic_normal);
             let on_j = h.normal * n + h.tangential;
             let torque = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
-            self.scratch_force[p.j as usize] += on_j;
-            self.scratch_force[p.i as usize] -= on_j;
-            self.scratch_torque[p.i as usize] += torque;
-            self.scratch_torque[p.j as usize] += torque;
-            self.scratch_touching[p.i as usize] = true;
-            self.scratch_touching[p.j as usize] = true;
+            let (i, j) = (c.i as usize, c.j as usize);
+            self.scratch_force[j] += on_j;
+            self.scratch_force[i] -= on_j;
+            self.scratch_torque[i] += torque;
+            self.scratch_torque[j] += torque;
+            self.scratch_touching[i] = true;
+            self.scratch_touching[j] = true;
         }
         let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
         let max_force = (self.scratch_force.iter().zip(&self.mobility))
@@ -202,11 +184,7 @@ impl Md {
 
     /// Number of touching pairs (positive deflection).
     pub fn contact_count(&self) -> usize {
-        self.store
-            .history
-            .iter()
-            .filter(|h| h.overlap > 0.0)
-            .count()
+        self.store.touching().count()
     }
 }
 

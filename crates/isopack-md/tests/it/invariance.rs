@@ -2,7 +2,8 @@
 //! of all beads (property test).
 
 use isopack_core::{Cell, ContactRecord, DVec3, Friction, Packing};
-use isopack_md::{CellControl, Md, MdParams, StressControl};
+use isopack_md::{in_spatial_order, CellControl, Md, MdParams, StressControl};
+use isopack_neighbors::spatial_order;
 use proptest::prelude::*;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -95,4 +96,33 @@ fn invert(perm: &[usize]) -> Vec<usize> {
         inverse[old] = k;
     }
     inverse
+}
+
+/// `in_spatial_order` is the relabelling by `spatial_order`, contacts
+/// included, and it brings contact partners close in index.
+#[test]
+fn spatial_order_relabels_beads_and_contacts() {
+    let mut start = dense_frictional().clone();
+    let mut perm: Vec<usize> = (0..start.n()).collect();
+    perm.shuffle(&mut ChaCha8Rng::seed_from_u64(5));
+    start = renumber(&start, &perm, DVec3::ZERO);
+    let sorted = in_spatial_order(start.clone());
+    let order: Vec<usize> = (spatial_order(&start.cell, &start.beads.s).iter())
+        .map(|&k| k as usize)
+        .collect();
+    let expected = renumber(&start, &order, DVec3::ZERO);
+    assert_eq!(sorted.beads.s, expected.beads.s);
+    assert_eq!(sorted.beads.vel, expected.beads.vel);
+    assert_eq!(sorted.beads.omega, expected.beads.omega);
+    assert_eq!(sorted.contacts, expected.contacts);
+    let spread = |p: &Packing| {
+        let gaps = p.contacts.iter().map(|c| f64::from(c.j - c.i));
+        gaps.sum::<f64>() / p.contacts.len() as f64
+    };
+    assert!(
+        spread(&sorted) < 0.7 * spread(&start),
+        "mean index gap of contacts: {} sorted, {} shuffled",
+        spread(&sorted),
+        spread(&start)
+    );
 }

@@ -1,0 +1,149 @@
+//! The loads of the contact loop that go through pair and bead indices, as
+//! explicit AVX-512 gathers: the compiler does not vectorise them by itself.
+//! The arithmetic is the IEEE operations of the portable code, in the same
+//! order, so the results have the same bits.
+
+use std::arch::x86_64::{
+    __m256i, _mm256_add_epi32, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32,
+    _mm256_setr_epi32, _mm512_add_pd, _mm512_castsi256_si512, _mm512_cmp_pd_mask,
+    _mm512_cmpeq_epi32_mask, _mm512_i32gather_pd, _mm512_loadu_pd,
+    _mm512_mask_compressstoreu_epi32, _mm512_mul_pd, _mm512_set1_pd, _mm512_storeu_pd,
+    _mm512_sub_pd, _CMP_NGE_UQ,
+};
+
+use super::{find_from, Batch, BeadView, Contacts, LANES};
+
+/// Pairs per group: one 512-bit register of f64.
+const GROUP: usize = 8;
+
+/// [`super::find`] eight pairs at a time, the rest one at a time. The same
+/// IEEE operations in the same order as [`find_from`], so the same bits.
+///
+/// # Safety
+/// The processor must have AVX-512F.
+#[target_feature(enable = "avx512f")]
+#[allow(
+    unsafe_code,
+    reason = "gathers through bead indices and unaligned column loads"
+)]
+pub(super) unsafe fn find_avx512(view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
+    let pairs = contacts.pairs();
+    let groups = pairs / GROUP;
+    let s = view.s.as_ptr().cast::<f64>();
+    // Every index is clamped to the last bead, so each gather stays inside
+    // `view.s` (not empty: the caller has beads).
+    let last = _mm256_set1_epi32(view.s.len() as i32 - 1);
+    let lengths = view.lengths.to_array().map(|l| _mm512_set1_pd(l));
+    let one = _mm512_set1_pd(1.0);
+    let unslotted = _mm256_set1_epi32(contacts.unslotted() as i32);
+    let lane_offsets = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let mut new = 0;
+    for g in 0..groups {
+        let k = g * GROUP;
+        // SAFETY: k + GROUP ≤ pairs, the length of every per-pair column.
+        let (i, j, slot) = unsafe {
+            (
+                _mm256_loadu_si256(contacts.pair_i.as_ptr().add(k).cast::<__m256i>()),
+                _mm256_loadu_si256(contacts.pair_j.as_ptr().add(k).cast::<__m256i>()),
+                _mm256_loadu_si256(contacts.slot.as_ptr().add(k).cast::<__m256i>()),
+            )
+        };
+        let (oi, oj) = (vector_offsets(i, last), vector_offsets(j, last));
+        let mut r = [_mm512_set1_pd(0.0); 3];
+        for c in 0..3 {
+            // SAFETY: 3·b + c < 3·len(s) for every clamped bead b; k + GROUP
+            // ≤ pairs for the image column.
+            let (si, sj, image) = unsafe {
+                (
+                    _mm512_i32gather_pd::<8>(oi, s.add(c)),
+                    _mm512_i32gather_pd::<8>(oj, s.add(c)),
+                    _mm512_loadu_pd(contacts.image[c].as_ptr().add(k)),
+                )
+            };
+            r[c] = _mm512_mul_pd(lengths[c], _mm512_add_pd(_mm512_sub_pd(sj, si), image));
+            // SAFETY: as the image column.
+            unsafe { _mm512_storeu_pd(contacts.r[c].as_mut_ptr().add(k), r[c]) };
+        }
+        let d2 = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(r[0], r[0]), _mm512_mul_pd(r[1], r[1])),
+            _mm512_mul_pd(r[2], r[2]),
+        );
+        let touching = _mm512_cmp_pd_mask::<_CMP_NGE_UQ>(d2, one);
+        let wide = |v: __m256i| _mm512_castsi256_si512(v);
+        let free = _mm512_cmpeq_epi32_mask(wide(slot), wide(unslotted)) as u8;
+        let found = touching & free;
+        let ks = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane_offsets);
+        // SAFETY: `new` ≤ k, and `contacts.new` has room for every pair.
+        unsafe {
+            let out = contacts.new.as_mut_ptr().add(new).cast::<i32>();
+            _mm512_mask_compressstoreu_epi32(out, u16::from(found), wide(ks));
+        }
+        new += found.count_ones() as usize;
+    }
+    find_from(view, contacts, groups * GROUP, new)
+}
+
+/// Offsets in f64 of the beads `b` (clamped to `last`) in a `[DVec3]`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn vector_offsets(b: __m256i, last: __m256i) -> __m256i {
+    let b = _mm256_min_epu32(b, last);
+    _mm256_add_epi32(_mm256_add_epi32(b, b), b)
+}
+
+/// [`Batch::load`] eight lanes at a time: r of the pairs `pair`, and
+/// L (ṡ_i − ṡ_j) and ω_i + ω_j of the lanes' beads.
+///
+/// # Safety
+/// The processor must have AVX-512F; `pair` and the batch's bead indices
+/// must be in range (they are clamped anyway).
+#[inline]
+#[target_feature(enable = "avx512f")]
+#[allow(unsafe_code, reason = "gathers through pair and bead indices")]
+pub(super) unsafe fn gather_avx512<const FRICTION: bool>(
+    batch: &mut Batch,
+    view: &BeadView<'_>,
+    contacts: &Contacts,
+    pair: &[u32; LANES],
+) {
+    let last_pair = _mm256_set1_epi32(contacts.pairs() as i32 - 1);
+    let last = _mm256_set1_epi32(view.s.len() as i32 - 1);
+    let (sdot, omega) = (
+        view.sdot.as_ptr().cast::<f64>(),
+        view.omega.as_ptr().cast::<f64>(),
+    );
+    for g in (0..LANES).step_by(GROUP) {
+        let load = |lanes: &[u32; LANES]| {
+            // SAFETY: g + GROUP ≤ LANES.
+            unsafe { _mm256_loadu_si256(lanes.as_ptr().add(g).cast::<__m256i>()) }
+        };
+        let p = _mm256_min_epu32(load(pair), last_pair);
+        let (oi, oj) = (
+            vector_offsets(load(&batch.i), last),
+            vector_offsets(load(&batch.j), last),
+        );
+        for c in 0..3 {
+            // SAFETY: clamped pair indices are below the length of
+            // `contacts.r[c]`, clamped bead offsets 3·b + c below 3·len(s);
+            // g + GROUP ≤ LANES for the stores.
+            unsafe {
+                let r = _mm512_i32gather_pd::<8>(p, contacts.r[c].as_ptr());
+                _mm512_storeu_pd(batch.r[c].as_mut_ptr().add(g), r);
+                let (vi, vj) = (
+                    _mm512_i32gather_pd::<8>(oi, sdot.add(c)),
+                    _mm512_i32gather_pd::<8>(oj, sdot.add(c)),
+                );
+                let l = _mm512_set1_pd(view.lengths[c]);
+                let velocity = _mm512_mul_pd(l, _mm512_sub_pd(vi, vj));
+                _mm512_storeu_pd(batch.bead_velocity[c].as_mut_ptr().add(g), velocity);
+                if FRICTION {
+                    let (wi, wj) = (
+                        _mm512_i32gather_pd::<8>(oi, omega.add(c)),
+                        _mm512_i32gather_pd::<8>(oj, omega.add(c)),
+                    );
+                    _mm512_storeu_pd(batch.spin[c].as_mut_ptr().add(g), _mm512_add_pd(wi, wj));
+                }
+            }
+        }
+    }
+}
