@@ -1,5 +1,6 @@
 //! The MD engine: state, the velocity-Verlet step and the run loop.
 
+mod kick;
 mod observables;
 mod setup;
 
@@ -17,6 +18,7 @@ use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
 use isopack_neighbors::VerletList;
+use kick::{kick_spins, kick_velocities, VelocityKick};
 use setup::{bead_index, check_packing, mobility, thread_pool};
 
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
@@ -276,36 +278,21 @@ impl Md {
 
     /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
     /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
-    /// a displacement per step beyond half the skin.
-    ///
-    /// The loops have no early exit, so they run at the speed of their
-    /// arithmetic: a check fails rarely, and then a second pass names the
-    /// bead. The kinetic sum runs in two interleaved partial sums (even and
-    /// odd beads), which halves its chain of dependent additions.
+    /// a displacement per step beyond half the skin, naming the first such
+    /// bead.
     fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
         let l = self.cell.lengths();
-        let inv_l = 1.0 / l;
         let limit = 0.5 * self.params.skin / self.dt;
-        let limit2 = limit * limit;
+        let kick = VelocityKick {
+            h,
+            lengths: l,
+            limit2: limit * limit,
+        };
         let acc = &self.acc[0];
-        let mut kinetic = [DVec3::ZERO; 2];
-        let mut too_fast = false;
-        let beads = self
-            .sdot
-            .iter_mut()
-            .zip(self.mobility.iter().zip(&acc.force));
-        for (b, (v, (m, f))) in beads.enumerate() {
-            *v += (h * m) * *f * inv_l;
-            let real = *v * l;
-            let v2 = real * real;
-            kinetic[b & 1] += v2;
-            // Not within the limit: catches NaN as well as speeding beads.
-            let within = v2.element_sum() <= limit2;
-            too_fast |= !within;
-        }
-        if too_fast {
+        let (kinetic, within) = kick_velocities(&kick, &mut self.sdot, &self.mobility, &acc.force);
+        if !within {
             let speeding = |v: &DVec3| {
-                let within = (*v * l).length_squared() <= limit2;
+                let within = (*v * l).length_squared() <= kick.limit2;
                 !within
             };
             let b = self.sdot.iter().position(speeding).unwrap_or_default();
@@ -313,16 +300,7 @@ impl Md {
         }
         if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            let mut finite = true;
-            for (w, (m, t)) in self
-                .omega
-                .iter_mut()
-                .zip(self.mobility.iter().zip(&acc.torque))
-            {
-                *w += (hi * m) * *t;
-                finite &= w.is_finite();
-            }
-            if !finite {
+            if !kick_spins(hi, &mut self.omega, &self.mobility, &acc.torque) {
                 let b = self.omega.iter().position(|w| !w.is_finite());
                 return Err(MdError::NonFinite {
                     step: self.step,
@@ -330,7 +308,7 @@ impl Md {
                 });
             }
         }
-        Ok(kinetic[0] + kinetic[1])
+        Ok(kinetic)
     }
 
     fn speed_error(&self, bead: usize, velocity: DVec3) -> MdError {

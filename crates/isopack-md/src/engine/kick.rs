@@ -1,0 +1,202 @@
+//! The velocity kicks of velocity Verlet over all beads, written for the
+//! compiler to vectorise: eight beads per group with one partial kinetic sum
+//! per lane (a single running sum would chain every addition on the last),
+//! no early exit (a failed check is rare; the caller then looks for the
+//! bead). Compiled twice, portable and for AVX-512F, chosen at run time;
+//! the same IEEE operations either way, so the same bits.
+
+use glam::DVec3;
+
+/// Beads per group.
+const GROUP: usize = 8;
+
+/// One half-kick of the translations, `ṡ += h m F / L` (m: the mobility, 0
+/// or 1).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct VelocityKick {
+    pub h: f64,
+    /// L, in a.
+    pub lengths: DVec3,
+    /// Largest allowed (L ṡ)², in (a/τ)².
+    pub limit2: f64,
+}
+
+/// Kicks `sdot` by `force`; returns Σ (L ṡ)² per axis after the kick, and
+/// whether every bead stayed within the limit (false also for NaN).
+#[allow(
+    unsafe_code,
+    reason = "calling the AVX-512 build needs the run-time check"
+)]
+pub(super) fn kick_velocities(
+    kick: &VelocityKick,
+    sdot: &mut [DVec3],
+    mobility: &[f64],
+    force: &[DVec3],
+) -> (DVec3, bool) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor has AVX-512F, checked just above.
+        return unsafe { velocities_avx512(kick, sdot, mobility, force) };
+    }
+    velocities(kick, sdot, mobility, force)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn velocities_avx512(
+    kick: &VelocityKick,
+    sdot: &mut [DVec3],
+    mobility: &[f64],
+    force: &[DVec3],
+) -> (DVec3, bool) {
+    velocities(kick, sdot, mobility, force)
+}
+
+#[inline(always)]
+fn velocities(
+    kick: &VelocityKick,
+    sdot: &mut [DVec3],
+    mobility: &[f64],
+    force: &[DVec3],
+) -> (DVec3, bool) {
+    let inv_l = 1.0 / kick.lengths;
+    let one = |v: &mut DVec3, m: f64, f: DVec3| {
+        *v += (kick.h * m) * f * inv_l;
+        let real = *v * kick.lengths;
+        let v2 = real * real;
+        (v2, v2.element_sum() <= kick.limit2)
+    };
+    let mut sums = [DVec3::ZERO; GROUP];
+    let mut within = true;
+    let mut v = sdot.chunks_exact_mut(GROUP);
+    let mut m = mobility.chunks_exact(GROUP);
+    let mut f = force.chunks_exact(GROUP);
+    for ((v, m), f) in (&mut v).zip(&mut m).zip(&mut f) {
+        for q in 0..GROUP {
+            let (v2, ok) = one(&mut v[q], m[q], f[q]);
+            sums[q] += v2;
+            within &= ok;
+        }
+    }
+    let rest = v
+        .into_remainder()
+        .iter_mut()
+        .zip(m.remainder())
+        .zip(f.remainder());
+    for (q, ((v, m), f)) in rest.enumerate() {
+        let (v2, ok) = one(v, *m, *f);
+        sums[q] += v2;
+        within &= ok;
+    }
+    (sums.iter().sum(), within)
+}
+
+/// Kicks `omega` by `hi m Γ` (`hi` = h/I); returns whether every spin is
+/// finite.
+#[allow(
+    unsafe_code,
+    reason = "calling the AVX-512 build needs the run-time check"
+)]
+pub(super) fn kick_spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor has AVX-512F, checked just above.
+        return unsafe { spins_avx512(hi, omega, mobility, torque) };
+    }
+    spins(hi, omega, mobility, torque)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn spins_avx512(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
+    spins(hi, omega, mobility, torque)
+}
+
+#[inline(always)]
+fn spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
+    // ω·0 is 0 for a finite ω and NaN otherwise: one multiplication and a
+    // compare per component, no bit tests.
+    let mut witness = 0.0;
+    for (w, (m, t)) in omega.iter_mut().zip(mobility.iter().zip(torque)) {
+        *w += (hi * m) * *t;
+        witness += (*w * 0.0).element_sum();
+    }
+    witness == 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn beads(n: usize) -> (Vec<DVec3>, Vec<f64>, Vec<DVec3>) {
+        let v = (0..n)
+            .map(|b| DVec3::new(b as f64, -0.5, 0.25) * 1e-3)
+            .collect();
+        let m = (0..n).map(|b| f64::from(u8::from(b % 5 != 0))).collect();
+        let f = (0..n).map(|b| DVec3::new(0.5, b as f64, -1.0)).collect();
+        (v, m, f)
+    }
+
+    /// The grouped sum equals the plain one to round-off, the kicked
+    /// velocities are exactly the one-bead formula, and a NaN or a speeding
+    /// bead is reported.
+    #[test]
+    fn velocity_kick_matches_the_formula() {
+        let kick = VelocityKick {
+            h: 0.01,
+            lengths: DVec3::new(10.0, 11.0, 12.0),
+            limit2: 1.0,
+        };
+        for n in [0, 5, 8, 21] {
+            let (mut v, m, f) = beads(n);
+            let expected: Vec<DVec3> = (0..n)
+                .map(|b| v[b] + (kick.h * m[b]) * f[b] * (1.0 / kick.lengths))
+                .collect();
+            let (sum, within) = kick_velocities(&kick, &mut v, &m, &f);
+            assert_eq!(v, expected);
+            let plain: DVec3 = v.iter().map(|v| (*v * kick.lengths).powf(2.0)).sum();
+            assert!((sum - plain).length() <= 1e-12 * plain.length());
+            assert!(within);
+        }
+        let (mut v, m, mut f) = beads(21);
+        f[13].y = f64::NAN; // a mobile bead (every fifth is frozen)
+        assert!(!kick_velocities(&kick, &mut v, &m, &f).1);
+        let (mut v, m, mut f) = beads(21);
+        f[19].x = 1e6; // mobile
+        assert!(!kick_velocities(&kick, &mut v, &m, &f).1);
+    }
+
+    /// The build chosen at run time (AVX-512 here when the processor has
+    /// it) and the portable one give the same bits.
+    #[test]
+    fn dispatched_and_portable_kicks_agree_bit_for_bit() {
+        let kick = VelocityKick {
+            h: 0.37,
+            lengths: DVec3::new(9.0, 10.0, 13.0),
+            limit2: 1.0,
+        };
+        let (mut a, m, f) = beads(37);
+        let mut b = a.clone();
+        let sums = (
+            velocities(&kick, &mut a, &m, &f),
+            kick_velocities(&kick, &mut b, &m, &f),
+        );
+        assert_eq!(sums.0, sums.1);
+        assert_eq!(a, b);
+        let (mut wa, m, t) = beads(37);
+        let mut wb = wa.clone();
+        assert_eq!(
+            spins(0.3, &mut wa, &m, &t),
+            kick_spins(0.3, &mut wb, &m, &t)
+        );
+        assert_eq!(wa, wb);
+    }
+
+    #[test]
+    fn spin_kick_reports_a_non_finite_spin() {
+        let (mut w, m, mut t) = beads(13);
+        assert!(kick_spins(0.1, &mut w, &m, &t));
+        t[12].z = f64::INFINITY;
+        assert!(!kick_spins(0.1, &mut w, &m, &t));
+    }
+}
