@@ -32,7 +32,7 @@ pub(crate) struct Contacts {
     pub pair_i: Vec<u32>,
     pub pair_j: Vec<u32>,
     /// Image of j seen from i of each listed pair, in cell lengths.
-    pub image: [Column; 3],
+    pub image: [Vec<i8>; 3],
     /// Separation r_ij (x, y, z) of each listed pair at this evaluation, in
     /// a, written by the geometry pass.
     pub r: [Column; 3],
@@ -85,8 +85,7 @@ impl Contacts {
     }
 
     fn heap_bytes(&self) -> usize {
-        let columns = (self.image.iter())
-            .chain(&self.r)
+        let columns = (self.r.iter())
             .chain(&self.tangential)
             .chain(&self.normal)
             .chain([&self.overlap, &self.elastic_normal, &self.total_normal]);
@@ -101,6 +100,7 @@ impl Contacts {
         ];
         columns.map(Vec::capacity).sum::<usize>() * size_of::<f64>()
             + indices.map(Vec::capacity).iter().sum::<usize>() * size_of::<u32>()
+            + self.image.iter().map(Vec::capacity).sum::<usize>()
     }
 
     /// The listed pairs `pairs` and no slots; capacity for a slot per pair,
@@ -113,7 +113,7 @@ impl Contacts {
         self.pair_j.extend(pairs.iter().map(|p| p.j));
         for (c, column) in self.image.iter_mut().enumerate() {
             column.clear();
-            column.extend(pairs.iter().map(|p| f64::from(p.image[c])));
+            column.extend(pairs.iter().map(|p| p.image[c]));
         }
         for c in &mut self.r {
             c.clear();

@@ -240,9 +240,9 @@ fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new
     for k in first..contacts.pairs() {
         let (i, j) = (contacts.pair_i[k] as usize, contacts.pair_j[k] as usize);
         let image = DVec3::new(
-            contacts.image[0][k],
-            contacts.image[1][k],
-            contacts.image[2][k],
+            f64::from(contacts.image[0][k]),
+            f64::from(contacts.image[1][k]),
+            f64::from(contacts.image[2][k]),
         );
         let r = view.lengths * (view.s[j] - view.s[i] + image);
         (contacts.r[0][k], contacts.r[1][k], contacts.r[2][k]) = (r.x, r.y, r.z);

@@ -4,11 +4,11 @@
 //! order, so the results have the same bits.
 
 use std::arch::x86_64::{
-    __m256i, _mm256_add_epi32, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32,
-    _mm256_setr_epi32, _mm512_add_pd, _mm512_castsi256_si512, _mm512_cmp_pd_mask,
-    _mm512_cmpeq_epi32_mask, _mm512_i32gather_pd, _mm512_loadu_pd,
+    __m128i, __m256i, __m512d, _mm256_add_epi32, _mm256_cvtepi8_epi32, _mm256_loadu_si256,
+    _mm256_min_epu32, _mm256_set1_epi32, _mm256_setr_epi32, _mm512_add_pd, _mm512_castsi256_si512,
+    _mm512_cmp_pd_mask, _mm512_cmpeq_epi32_mask, _mm512_cvtepi32_pd, _mm512_i32gather_pd,
     _mm512_mask_compressstoreu_epi32, _mm512_mul_pd, _mm512_set1_pd, _mm512_storeu_pd,
-    _mm512_sub_pd, _CMP_NGE_UQ,
+    _mm512_sub_pd, _mm_loadl_epi64, _CMP_NGE_UQ,
 };
 
 use super::{find_from, Batch, BeadView, Contacts, LANES};
@@ -57,7 +57,7 @@ pub(super) unsafe fn find_avx512(view: &BeadView<'_>, contacts: &mut Contacts) -
                 (
                     _mm512_i32gather_pd::<8>(oi, s.add(c)),
                     _mm512_i32gather_pd::<8>(oj, s.add(c)),
-                    _mm512_loadu_pd(contacts.image[c].as_ptr().add(k)),
+                    image_lanes(contacts.image[c].as_ptr().add(k)),
                 )
             };
             r[c] = _mm512_mul_pd(lengths[c], _mm512_add_pd(_mm512_sub_pd(sj, si), image));
@@ -146,4 +146,17 @@ pub(super) unsafe fn gather_avx512<const FRICTION: bool>(
             }
         }
     }
+}
+
+/// Eight images (i8, exact in f64) from `image` on.
+///
+/// # Safety
+/// `image .. image + 8` must be readable.
+#[inline]
+#[target_feature(enable = "avx512f")]
+#[allow(unsafe_code, reason = "an unaligned 8-byte load")]
+unsafe fn image_lanes(image: *const i8) -> __m512d {
+    // SAFETY: the caller guarantees 8 readable bytes.
+    let bytes = unsafe { _mm_loadl_epi64(image.cast::<__m128i>()) };
+    _mm512_cvtepi32_pd(_mm256_cvtepi8_epi32(bytes))
 }
