@@ -33,16 +33,15 @@ pub(crate) struct Contacts {
     pub pair_j: Vec<u32>,
     /// Image of j seen from i of each listed pair, in cell lengths.
     pub image: [Vec<i8>; 3],
-    /// Separation r_ij (x, y, z) of each listed pair at this evaluation, in
-    /// a, written by the geometry pass.
+    /// Separation r_ij (x, y, z) of each slot at this evaluation, in a,
+    /// written by the geometry pass; one entry more than there are pairs,
+    /// the sink of the pairs without a slot.
     pub r: [Column; 3],
     /// Slot of each listed pair; [`Self::unslotted`] for none.
     pub slot: Vec<u32>,
     /// Scratch of the geometry pass: the pairs touching without a slot
     /// (room for every pair, and one more).
     pub new: Vec<u32>,
-    /// The listed pair of each slot (index in the chunk).
-    pub pair: Vec<u32>,
     /// Beads i < j of each slot.
     pub i: Vec<u32>,
     pub j: Vec<u32>,
@@ -94,7 +93,6 @@ impl Contacts {
             &self.pair_j,
             &self.slot,
             &self.new,
-            &self.pair,
             &self.i,
             &self.j,
         ];
@@ -117,7 +115,7 @@ impl Contacts {
         }
         for c in &mut self.r {
             c.clear();
-            c.resize(len, 0.0);
+            c.resize(len + 1, 0.0);
         }
         self.slot.clear();
         self.slot.resize(len, self.unslotted());
@@ -132,16 +130,16 @@ impl Contacts {
             c.clear();
             c.reserve(len);
         }
-        for c in [&mut self.pair, &mut self.i, &mut self.j] {
+        for c in [&mut self.i, &mut self.j] {
             c.clear();
             c.reserve(len);
         }
     }
 
-    /// Gives chunk pair `k` the next slot, with history `h`.
-    pub fn open(&mut self, k: usize, h: &ContactHistory) {
-        self.slot[k] = self.len() as u32;
-        self.pair.push(k as u32);
+    /// Gives chunk pair `k` the next slot, with history `h`; returns it.
+    pub fn open(&mut self, k: usize, h: &ContactHistory) -> usize {
+        let s = self.len();
+        self.slot[k] = s as u32;
         self.i.push(self.pair_i[k]);
         self.j.push(self.pair_j[k]);
         for c in 0..3 {
@@ -151,6 +149,7 @@ impl Contacts {
         self.overlap.push(h.overlap);
         self.elastic_normal.push(0.0);
         self.total_normal.push(0.0);
+        s
     }
 
     fn history(&self, s: usize) -> ContactHistory {

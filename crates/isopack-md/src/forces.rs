@@ -142,7 +142,9 @@ fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
     let new = find::<AVX512>(view, contacts);
     for m in 0..new {
         let k = contacts.new[m] as usize;
-        contacts.open(k, &NO_CONTACT);
+        let s = contacts.open(k, &NO_CONTACT);
+        let r = separation(view, contacts, k);
+        (contacts.r[0][s], contacts.r[1][s], contacts.r[2][s]) = (r.x, r.y, r.z);
     }
     let mut batch = Batch::default();
     let mut sums = LaneSums::default();
@@ -210,11 +212,10 @@ impl LaneSums {
     }
 }
 
-/// Geometry pass: the separation r_ij = L (s_j − s_i + image) of every
-/// listed pair (`view.s` not empty), and in `contacts.new` the pairs that
-/// touch (|r_ij| < a) without a slot, ascending; returns how many. With
-/// `AVX512`, eight pairs at a time ([`simd::find_avx512`]); the same bits
-/// either way.
+/// Geometry pass: the separation r_ij of every listed pair (`view.s` not
+/// empty), stored in its slot, and in `contacts.new` the pairs that touch
+/// (|r_ij| < a) without a slot, ascending; returns how many. With `AVX512`,
+/// eight pairs at a time ([`simd::find_avx512`]); the same bits either way.
 #[inline(always)]
 #[allow(
     unsafe_code,
@@ -230,26 +231,36 @@ fn find<const AVX512: bool>(view: &BeadView<'_>, contacts: &mut Contacts) -> usi
     find_from(view, contacts, 0, 0)
 }
 
+/// Separation r_ij = L (s_j − s_i + image) of chunk pair `k`, in a.
+#[inline(always)]
+fn separation(view: &BeadView<'_>, contacts: &Contacts, k: usize) -> DVec3 {
+    let (i, j) = (contacts.pair_i[k] as usize, contacts.pair_j[k] as usize);
+    let image = DVec3::new(
+        f64::from(contacts.image[0][k]),
+        f64::from(contacts.image[1][k]),
+        f64::from(contacts.image[2][k]),
+    );
+    view.lengths * (view.s[j] - view.s[i] + image)
+}
+
 /// [`find`] one pair at a time, from pair `first`, with `new` pairs found
 /// before it; branch-free (whether a listed pair touches is a coin toss the
-/// branch predictor loses). A NaN separation counts as touching, so that
-/// the NaN reaches the forces and the next kick reports it.
+/// branch predictor loses): a pair without a slot writes its separation to
+/// the sink. A NaN separation counts as touching, so that the NaN reaches
+/// the forces and the next kick reports it.
 #[inline(always)]
 fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new: usize) -> usize {
     let unslotted = contacts.unslotted();
+    let sink = contacts.pairs();
     for k in first..contacts.pairs() {
-        let (i, j) = (contacts.pair_i[k] as usize, contacts.pair_j[k] as usize);
-        let image = DVec3::new(
-            f64::from(contacts.image[0][k]),
-            f64::from(contacts.image[1][k]),
-            f64::from(contacts.image[2][k]),
-        );
-        let r = view.lengths * (view.s[j] - view.s[i] + image);
-        (contacts.r[0][k], contacts.r[1][k], contacts.r[2][k]) = (r.x, r.y, r.z);
+        let r = separation(view, contacts, k);
+        let slot = contacts.slot[k];
+        let s = (slot as usize).min(sink);
+        (contacts.r[0][s], contacts.r[1][s], contacts.r[2][s]) = (r.x, r.y, r.z);
         contacts.new[new] = k as u32;
         let apart = r.length_squared() >= 1.0;
         let touching = !apart;
-        new += usize::from(touching & (contacts.slot[k] == unslotted));
+        new += usize::from(touching & (slot == unslotted));
     }
     new
 }
@@ -279,8 +290,8 @@ struct Batch {
 
 impl Batch {
     /// Loads the slots `start ..` of the chunk; lanes past the end get two
-    /// beads apart (no force). With `AVX512`, the loads through pair and
-    /// bead indices are gathers ([`simd::gather_avx512`]), same bits.
+    /// beads apart (no force). With `AVX512`, the loads through bead indices
+    /// are gathers ([`simd::gather_avx512`]), same bits.
     #[inline(always)]
     #[allow(
         unsafe_code,
@@ -294,39 +305,25 @@ impl Batch {
     ) {
         self.i = load_lanes(&contacts.i, start, 0);
         self.j = load_lanes(&contacts.j, start, 0);
-        // Lanes past the end read the last pair, then are set apart.
-        let last_pair = contacts.pairs() as u32 - 1;
-        let pair = load_lanes(&contacts.pair, start, last_pair);
+        let slots = contacts.len();
+        self.r[0] = load_lanes(&contacts.r[0][..slots], start, 2.0);
+        self.r[1] = load_lanes(&contacts.r[1][..slots], start, 0.0);
+        self.r[2] = load_lanes(&contacts.r[2][..slots], start, 0.0);
         #[cfg(target_arch = "x86_64")]
         if AVX512 {
-            // SAFETY: as in `find`; `pair` and the bead indices are in range.
-            unsafe { simd::gather_avx512::<FRICTION>(self, view, contacts, &pair) };
+            // SAFETY: as in `find`; the bead indices are in range.
+            unsafe { simd::gather_avx512::<FRICTION>(self, view) };
         } else {
-            self.load::<FRICTION>(view, contacts, &pair);
+            self.load::<FRICTION>(view);
         }
         #[cfg(not(target_arch = "x86_64"))]
-        self.load::<FRICTION>(view, contacts, &pair);
-        let used = contacts.len() - start;
-        for l in used.min(LANES)..LANES {
-            set_lane(&mut self.r, l, DVec3::new(2.0, 0.0, 0.0));
-        }
+        self.load::<FRICTION>(view);
         contacts.load_batch(start, &mut self.history);
     }
 
-    /// The separations of the pairs `pair` and the velocities and spins of
-    /// their beads (lanes `i`, `j`), one lane at a time.
+    /// The velocities and spins of the lanes' beads, one lane at a time.
     #[inline(always)]
-    fn load<const FRICTION: bool>(
-        &mut self,
-        view: &BeadView<'_>,
-        contacts: &Contacts,
-        pair: &[u32; LANES],
-    ) {
-        for (lanes, column) in self.r.iter_mut().zip(&contacts.r) {
-            for (r, &p) in lanes.iter_mut().zip(pair) {
-                *r = column[p as usize];
-            }
-        }
+    fn load<const FRICTION: bool>(&mut self, view: &BeadView<'_>) {
         for l in 0..LANES {
             let (i, j) = (self.i[l] as usize, self.j[l] as usize);
             let velocity = view.lengths * (view.sdot[i] - view.sdot[j]);
@@ -453,7 +450,11 @@ mod tests {
             accumulate_with(&law, &view, &mut store.chunks[0], &mut acc);
             out.push(format!(
                 "{:?} {:?} {:?} {:?} {:?}",
-                acc.force, acc.torque, acc.virial, acc.deepest, store.chunks[0]
+                acc.force,
+                acc.torque,
+                acc.virial,
+                acc.deepest,
+                store.touching().collect::<Vec<_>>()
             ));
         }
         out
@@ -476,7 +477,7 @@ mod tests {
             }
         });
         assert!(
-            portable[2].contains("tangential: [["),
+            portable[2].contains("ContactHistory"),
             "contacts are recorded"
         );
         assert_eq!(portable, avx512);

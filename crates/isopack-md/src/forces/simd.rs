@@ -7,8 +7,8 @@ use std::arch::x86_64::{
     __m128i, __m256i, __m512d, _mm256_add_epi32, _mm256_cvtepi8_epi32, _mm256_loadu_si256,
     _mm256_min_epu32, _mm256_set1_epi32, _mm256_setr_epi32, _mm512_add_pd, _mm512_castsi256_si512,
     _mm512_cmp_pd_mask, _mm512_cmpeq_epi32_mask, _mm512_cvtepi32_pd, _mm512_i32gather_pd,
-    _mm512_mask_compressstoreu_epi32, _mm512_mul_pd, _mm512_set1_pd, _mm512_storeu_pd,
-    _mm512_sub_pd, _mm_loadl_epi64, _CMP_NGE_UQ,
+    _mm512_mask_compressstoreu_epi32, _mm512_mask_i32scatter_pd, _mm512_mul_pd, _mm512_set1_pd,
+    _mm512_storeu_pd, _mm512_sub_pd, _mm_loadl_epi64, _CMP_NGE_UQ,
 };
 
 use super::{find_from, Batch, BeadView, Contacts, LANES};
@@ -61,16 +61,19 @@ pub(super) unsafe fn find_avx512(view: &BeadView<'_>, contacts: &mut Contacts) -
                 )
             };
             r[c] = _mm512_mul_pd(lengths[c], _mm512_add_pd(_mm512_sub_pd(sj, si), image));
-            // SAFETY: as the image column.
-            unsafe { _mm512_storeu_pd(contacts.r[c].as_mut_ptr().add(k), r[c]) };
+        }
+        let wide = |v: __m256i| _mm512_castsi256_si512(v);
+        let free = _mm512_cmpeq_epi32_mask(wide(slot), wide(unslotted)) as u8;
+        for (c, r) in r.iter().enumerate() {
+            // SAFETY: slots are below the length of `contacts.r[c]`; lanes
+            // without a slot are masked off.
+            unsafe { _mm512_mask_i32scatter_pd::<8>(contacts.r[c].as_mut_ptr(), !free, slot, *r) };
         }
         let d2 = _mm512_add_pd(
             _mm512_add_pd(_mm512_mul_pd(r[0], r[0]), _mm512_mul_pd(r[1], r[1])),
             _mm512_mul_pd(r[2], r[2]),
         );
         let touching = _mm512_cmp_pd_mask::<_CMP_NGE_UQ>(d2, one);
-        let wide = |v: __m256i| _mm512_castsi256_si512(v);
-        let free = _mm512_cmpeq_epi32_mask(wide(slot), wide(unslotted)) as u8;
         let found = touching & free;
         let ks = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane_offsets);
         // SAFETY: `new` ≤ k, and `contacts.new` has room for every pair.
@@ -91,22 +94,16 @@ fn vector_offsets(b: __m256i, last: __m256i) -> __m256i {
     _mm256_add_epi32(_mm256_add_epi32(b, b), b)
 }
 
-/// [`Batch::load`] eight lanes at a time: r of the pairs `pair`, and
-/// L (ṡ_i − ṡ_j) and ω_i + ω_j of the lanes' beads.
+/// [`Batch::load`] eight lanes at a time: L (ṡ_i − ṡ_j) and ω_i + ω_j of
+/// the lanes' beads.
 ///
 /// # Safety
-/// The processor must have AVX-512F; `pair` and the batch's bead indices
-/// must be in range (they are clamped anyway).
+/// The processor must have AVX-512F; the batch's bead indices must be in
+/// range (they are clamped anyway).
 #[inline]
 #[target_feature(enable = "avx512f")]
-#[allow(unsafe_code, reason = "gathers through pair and bead indices")]
-pub(super) unsafe fn gather_avx512<const FRICTION: bool>(
-    batch: &mut Batch,
-    view: &BeadView<'_>,
-    contacts: &Contacts,
-    pair: &[u32; LANES],
-) {
-    let last_pair = _mm256_set1_epi32(contacts.pairs() as i32 - 1);
+#[allow(unsafe_code, reason = "gathers through bead indices")]
+pub(super) unsafe fn gather_avx512<const FRICTION: bool>(batch: &mut Batch, view: &BeadView<'_>) {
     let last = _mm256_set1_epi32(view.s.len() as i32 - 1);
     let (sdot, omega) = (
         view.sdot.as_ptr().cast::<f64>(),
@@ -117,18 +114,14 @@ pub(super) unsafe fn gather_avx512<const FRICTION: bool>(
             // SAFETY: g + GROUP ≤ LANES.
             unsafe { _mm256_loadu_si256(lanes.as_ptr().add(g).cast::<__m256i>()) }
         };
-        let p = _mm256_min_epu32(load(pair), last_pair);
         let (oi, oj) = (
             vector_offsets(load(&batch.i), last),
             vector_offsets(load(&batch.j), last),
         );
         for c in 0..3 {
-            // SAFETY: clamped pair indices are below the length of
-            // `contacts.r[c]`, clamped bead offsets 3·b + c below 3·len(s);
+            // SAFETY: clamped bead offsets 3·b + c are below 3·len(s);
             // g + GROUP ≤ LANES for the stores.
             unsafe {
-                let r = _mm512_i32gather_pd::<8>(p, contacts.r[c].as_ptr());
-                _mm512_storeu_pd(batch.r[c].as_mut_ptr().add(g), r);
                 let (vi, vj) = (
                     _mm512_i32gather_pd::<8>(oi, sdot.add(c)),
                     _mm512_i32gather_pd::<8>(oj, sdot.add(c)),
