@@ -1,9 +1,10 @@
 //! Contact state: one slot per pair that has touched since the last
-//! neighbour-list build, stored as columns (one array per component), one
-//! set per chunk of the contact loop; carried over list rebuilds.
+//! neighbour-list build, stored as columns (one array per component) or, for
+//! the histories, as blocks of [`LANES`] slots in the layout the contact law
+//! reads; one set per chunk of the contact loop; carried over list rebuilds.
 //!
 //! Why slots: a pair keeps its slot while it stays listed, touching or not,
-//! so the contact loop reads and writes histories as contiguous lanes and
+//! so the contact loop updates histories in place, a block at a time, and
 //! no step moves them. A pair that separates simply evaluates as apart (the
 //! law then leaves it a fresh history: no force, T = 0, h = 0); a pair that
 //! touches for the first time gets the next free slot. At each list build
@@ -45,12 +46,9 @@ pub(crate) struct Contacts {
     /// Beads i < j of each slot.
     pub i: Vec<u32>,
     pub j: Vec<u32>,
-    /// History: elastic tangential force T (x, y, z), in a²P.
-    tangential: [Column; 3],
-    /// History: unit normal (x, y, z).
-    normal: [Column; 3],
-    /// History: deflection h, in a (0 once apart).
-    overlap: Column,
+    /// Histories, slot s in lane s % LANES of block s / LANES (the lanes
+    /// past the last slot are scratch).
+    pub history: Vec<HistoryLanes<LANES>>,
     /// Elastic (Hertz) normal force N, in a²P.
     elastic_normal: Column,
     /// Total normal force (elastic + viscous, clamped ≥ 0), in a²P.
@@ -84,10 +82,7 @@ impl Contacts {
     }
 
     fn heap_bytes(&self) -> usize {
-        let columns = (self.r.iter())
-            .chain(&self.tangential)
-            .chain(&self.normal)
-            .chain([&self.overlap, &self.elastic_normal, &self.total_normal]);
+        let columns = (self.r.iter()).chain([&self.elastic_normal, &self.total_normal]);
         let indices = [
             &self.pair_i,
             &self.pair_j,
@@ -99,6 +94,7 @@ impl Contacts {
         columns.map(Vec::capacity).sum::<usize>() * size_of::<f64>()
             + indices.map(Vec::capacity).iter().sum::<usize>() * size_of::<u32>()
             + self.image.iter().map(Vec::capacity).sum::<usize>()
+            + self.history.capacity() * size_of::<HistoryLanes<LANES>>()
     }
 
     /// The listed pairs `pairs` and no slots; capacity for a slot per pair,
@@ -121,15 +117,12 @@ impl Contacts {
         self.slot.resize(len, self.unslotted());
         self.new.clear();
         self.new.resize(len + 1, 0);
-        let columns = (self.tangential.iter_mut()).chain(&mut self.normal).chain([
-            &mut self.overlap,
-            &mut self.elastic_normal,
-            &mut self.total_normal,
-        ]);
-        for c in columns {
+        for c in [&mut self.elastic_normal, &mut self.total_normal] {
             c.clear();
             c.reserve(len);
         }
+        self.history.clear();
+        self.history.reserve(len.div_ceil(LANES));
         for c in [&mut self.i, &mut self.j] {
             c.clear();
             c.reserve(len);
@@ -142,30 +135,24 @@ impl Contacts {
         self.slot[k] = s as u32;
         self.i.push(self.pair_i[k]);
         self.j.push(self.pair_j[k]);
-        for c in 0..3 {
-            self.tangential[c].push(h.tangential[c]);
-            self.normal[c].push(h.normal[c]);
+        if s.is_multiple_of(LANES) {
+            self.history.push(HistoryLanes::default());
         }
-        self.overlap.push(h.overlap);
+        self.history[s / LANES].set(s % LANES, h);
         self.elastic_normal.push(0.0);
         self.total_normal.push(0.0);
         s
     }
 
     fn history(&self, s: usize) -> ContactHistory {
-        let column = |c: &[Column; 3]| DVec3::new(c[0][s], c[1][s], c[2][s]);
-        ContactHistory {
-            tangential: column(&self.tangential),
-            normal: column(&self.normal),
-            overlap: self.overlap[s],
-        }
+        self.history[s / LANES].get(s % LANES)
     }
 
     /// The pairs whose last evaluation found them touching, in list order
     /// (a NaN deflection, from a NaN position, is not touching).
     pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
         (self.slot.iter())
-            .filter(|&&s| s != self.unslotted() && self.overlap[s as usize] > 0.0)
+            .filter(|&&s| s != self.unslotted() && self.history(s as usize).overlap > 0.0)
             .map(|&s| {
                 let s = s as usize;
                 Contact {
@@ -178,32 +165,10 @@ impl Contacts {
             })
     }
 
-    /// Loads the histories of the slots `start ..` (lanes past the end get
-    /// a fresh history).
+    /// Stores the first `len` lanes of a batch's normal forces at slots
+    /// `start ..`.
     #[inline(always)]
-    pub fn load_batch(&self, start: usize, history: &mut HistoryLanes<LANES>) {
-        for c in 0..3 {
-            history.tangential[c] = load_lanes(&self.tangential[c], start, 0.0);
-            history.normal[c] = load_lanes(&self.normal[c], start, NO_CONTACT.normal[c]);
-        }
-        history.overlap = load_lanes(&self.overlap, start, 0.0);
-    }
-
-    /// Stores the first `len` lanes of a batch's histories and normal forces
-    /// at slots `start ..`.
-    #[inline(always)]
-    pub fn store_batch(
-        &mut self,
-        start: usize,
-        len: usize,
-        history: &HistoryLanes<LANES>,
-        force: &ForceLanes<LANES>,
-    ) {
-        for c in 0..3 {
-            store_lanes(&mut self.tangential[c], start, &history.tangential[c], len);
-            store_lanes(&mut self.normal[c], start, &history.normal[c], len);
-        }
-        store_lanes(&mut self.overlap, start, &history.overlap, len);
+    pub fn store_forces(&mut self, start: usize, len: usize, force: &ForceLanes<LANES>) {
         store_lanes(&mut self.elastic_normal, start, &force.elastic_normal, len);
         store_lanes(&mut self.total_normal, start, &force.normal, len);
     }
@@ -305,7 +270,6 @@ impl ContactStore {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use isopack_contact::set_lane;
 
     fn pair(i: u32, j: u32) -> NeighborPair {
         NeighborPair {
@@ -325,12 +289,7 @@ mod tests {
 
     impl Contacts {
         fn set_history(&mut self, s: usize, h: &ContactHistory) {
-            let mut lanes = HistoryLanes::<LANES>::default();
-            self.load_batch(s, &mut lanes);
-            set_lane(&mut lanes.tangential, 0, h.tangential);
-            set_lane(&mut lanes.normal, 0, h.normal);
-            lanes.overlap[0] = h.overlap;
-            self.store_batch(s, 1, &lanes, &ForceLanes::default());
+            self.history[s / LANES].set(s % LANES, h);
         }
     }
 

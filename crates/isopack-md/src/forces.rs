@@ -148,9 +148,9 @@ fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
     }
     let mut batch = Batch::default();
     let mut sums = LaneSums::default();
-    for start in (0..contacts.len()).step_by(LANES) {
+    for (block, start) in (0..contacts.len()).step_by(LANES).enumerate() {
         batch.gather::<FRICTION, AVX512>(view, contacts, start);
-        batch.evaluate::<FRICTION>(law, view);
+        batch.evaluate::<FRICTION>(law, view, &mut contacts.history[block]);
         batch.scatter::<FRICTION>(contacts, start, acc);
         sums.add(&batch, start);
     }
@@ -278,7 +278,6 @@ struct Batch {
     /// ω_i + ω_j, in 1/τ.
     spin: [[f64; LANES]; 3],
     kinematics: KinematicsLanes<LANES>,
-    history: HistoryLanes<LANES>,
     force: ForceLanes<LANES>,
     /// Force exerted by i on j, in a²P.
     on_j: [[f64; LANES]; 3],
@@ -318,7 +317,6 @@ impl Batch {
         }
         #[cfg(not(target_arch = "x86_64"))]
         self.load::<FRICTION>(view);
-        contacts.load_batch(start, &mut self.history);
     }
 
     /// The velocities and spins of the lanes' beads, one lane at a time.
@@ -336,7 +334,12 @@ impl Batch {
 
     /// Kinematics, the law, and what each contact gives its beads.
     #[inline(always)]
-    fn evaluate<const FRICTION: bool>(&mut self, law: &HertzMindlin, view: &BeadView<'_>) {
+    fn evaluate<const FRICTION: bool>(
+        &mut self,
+        law: &HertzMindlin,
+        view: &BeadView<'_>,
+        history: &mut HistoryLanes<LANES>,
+    ) {
         let k = &mut self.kinematics;
         for l in 0..LANES {
             let r = lane(&self.r, l);
@@ -358,7 +361,7 @@ impl Batch {
                 k.pivot_angle[l] = 0.5 * spin.dot(normal) * view.dt;
             }
         }
-        law.update_lanes(&self.kinematics, &mut self.history, &mut self.force);
+        law.update_lanes(&self.kinematics, history, &mut self.force);
         for l in 0..LANES {
             let normal = lane(&self.kinematics.normal, l);
             let tangential = lane(&self.force.tangential, l);
@@ -383,7 +386,7 @@ impl Batch {
         acc: &mut Accumulator,
     ) {
         let len = (contacts.len() - start).min(LANES);
-        contacts.store_batch(start, len, &self.history, &self.force);
+        contacts.store_forces(start, len, &self.force);
         for l in 0..len {
             let (i, j) = (self.i[l] as usize, self.j[l] as usize);
             let on_j = lane(&self.on_j, l);
