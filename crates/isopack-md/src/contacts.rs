@@ -26,26 +26,71 @@ pub(crate) const NO_CONTACT: ContactHistory = ContactHistory {
 /// One component per slot.
 type Column = Vec<f64>;
 
-/// The pairs of one chunk of the list, as columns, and their contact slots.
+/// Pairs of beads as columns: beads i < j and the image of j seen from i.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Contacts {
-    /// Beads i < j of each listed pair.
-    pub pair_i: Vec<u32>,
-    pub pair_j: Vec<u32>,
-    /// Image of j seen from i of each listed pair, in cell lengths.
-    pub image: [Vec<i8>; 3],
-    /// Separation r_ij (x, y, z) of each slot at this evaluation, in a,
-    /// written by the geometry pass; one entry more than there are pairs,
-    /// the sink of the pairs without a slot.
-    pub r: [Column; 3],
-    /// Slot of each listed pair; [`Self::unslotted`] for none.
-    pub slot: Vec<u32>,
-    /// Scratch of the geometry pass: the pairs touching without a slot
-    /// (room for every pair, and one more).
-    pub new: Vec<u32>,
-    /// Beads i < j of each slot.
+pub(crate) struct PairColumns {
     pub i: Vec<u32>,
     pub j: Vec<u32>,
+    /// In cell lengths, per axis.
+    pub image: [Vec<i8>; 3],
+}
+
+impl PairColumns {
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    fn clear(&mut self) {
+        self.i.clear();
+        self.j.clear();
+        self.image.iter_mut().for_each(Vec::clear);
+    }
+
+    fn reserve(&mut self, len: usize) {
+        self.i.reserve(len);
+        self.j.reserve(len);
+        self.image.iter_mut().for_each(|c| c.reserve(len));
+    }
+
+    fn push(&mut self, i: u32, j: u32, image: [i8; 3]) {
+        self.i.push(i);
+        self.j.push(j);
+        for (column, &n) in self.image.iter_mut().zip(&image) {
+            column.push(n);
+        }
+    }
+
+    fn image_of(&self, k: usize) -> [i8; 3] {
+        [self.image[0][k], self.image[1][k], self.image[2][k]]
+    }
+
+    fn heap_bytes(&self) -> usize {
+        (self.i.capacity() + self.j.capacity()) * size_of::<u32>()
+            + self.image.iter().map(Vec::capacity).sum::<usize>()
+    }
+}
+
+/// An image no pair has: a candidate given a slot gets it, so that it is
+/// never found touching again (127 cell lengths away).
+const FAR: i8 = i8::MAX;
+
+/// The pairs of one chunk of the list and their contact slots.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Contacts {
+    /// The listed pairs.
+    pub pairs: PairColumns,
+    /// Slot of each listed pair; [`Self::unslotted`] for none.
+    pub slot: Vec<u32>,
+    /// The pairs without a slot at the list build, which the geometry pass
+    /// watches for new contacts (one that gets a slot gets the image
+    /// [`FAR`]), and their indices in `pairs`.
+    pub candidates: PairColumns,
+    candidate_pair: Vec<u32>,
+    /// Scratch of the geometry pass: the candidates found touching (room
+    /// for every candidate, and one more).
+    pub new: Vec<u32>,
+    /// The pairs of the slots.
+    pub slots: PairColumns,
     /// Histories, slot s in lane s % LANES of block s / LANES (the lanes
     /// past the last slot are scratch).
     pub history: Vec<HistoryLanes<LANES>>,
@@ -66,14 +111,14 @@ pub(crate) struct Contact {
 }
 
 impl Contacts {
-    /// Slots in use.
-    pub fn len(&self) -> usize {
-        self.i.len()
-    }
-
     /// Listed pairs in the chunk.
     pub fn pairs(&self) -> usize {
         self.slot.len()
+    }
+
+    /// Slots in use.
+    pub fn len(&self) -> usize {
+        self.slots.len()
     }
 
     /// The slot index meaning "none".
@@ -82,18 +127,13 @@ impl Contacts {
     }
 
     fn heap_bytes(&self) -> usize {
-        let columns = (self.r.iter()).chain([&self.elastic_normal, &self.total_normal]);
-        let indices = [
-            &self.pair_i,
-            &self.pair_j,
-            &self.slot,
-            &self.new,
-            &self.i,
-            &self.j,
-        ];
-        columns.map(Vec::capacity).sum::<usize>() * size_of::<f64>()
+        let columns = [&self.elastic_normal, &self.total_normal];
+        let indices = [&self.slot, &self.candidate_pair, &self.new];
+        self.pairs.heap_bytes()
+            + self.candidates.heap_bytes()
+            + self.slots.heap_bytes()
+            + columns.map(Vec::capacity).iter().sum::<usize>() * size_of::<f64>()
             + indices.map(Vec::capacity).iter().sum::<usize>() * size_of::<u32>()
-            + self.image.iter().map(Vec::capacity).sum::<usize>()
             + self.history.capacity() * size_of::<HistoryLanes<LANES>>()
     }
 
@@ -101,47 +141,66 @@ impl Contacts {
     /// so that no evaluation allocates.
     fn relisted(&mut self, pairs: &[NeighborPair]) {
         let len = pairs.len();
-        self.pair_i.clear();
-        self.pair_i.extend(pairs.iter().map(|p| p.i));
-        self.pair_j.clear();
-        self.pair_j.extend(pairs.iter().map(|p| p.j));
-        for (c, column) in self.image.iter_mut().enumerate() {
-            column.clear();
-            column.extend(pairs.iter().map(|p| p.image[c]));
-        }
-        for c in &mut self.r {
-            c.clear();
-            c.resize(len + 1, 0.0);
+        self.pairs.clear();
+        self.pairs.reserve(len);
+        for p in pairs {
+            self.pairs.push(p.i, p.j, p.image);
         }
         self.slot.clear();
         self.slot.resize(len, self.unslotted());
-        self.new.clear();
-        self.new.resize(len + 1, 0);
+        self.slots.clear();
+        self.slots.reserve(len);
         for c in [&mut self.elastic_normal, &mut self.total_normal] {
             c.clear();
             c.reserve(len);
         }
         self.history.clear();
         self.history.reserve(len.div_ceil(LANES));
-        for c in [&mut self.i, &mut self.j] {
-            c.clear();
-            c.reserve(len);
-        }
     }
 
-    /// Gives chunk pair `k` the next slot, with history `h`; returns it.
-    pub fn open(&mut self, k: usize, h: &ContactHistory) -> usize {
+    /// Lists the pairs still without a slot as the candidates (after the
+    /// slots of a list build are opened).
+    fn watch_the_rest(&mut self) {
+        self.candidates.clear();
+        self.candidate_pair.clear();
+        for k in 0..self.pairs() {
+            if self.slot[k] == self.unslotted() {
+                let image = self.pairs.image_of(k);
+                self.candidates
+                    .push(self.pairs.i[k], self.pairs.j[k], image);
+                self.candidate_pair.push(k as u32);
+            }
+        }
+        self.new.clear();
+        self.new.resize(self.candidates.len() + 1, 0);
+    }
+
+    /// Gives chunk pair `k` the next slot, with history `h`.
+    fn open(&mut self, k: usize, h: &ContactHistory) {
         let s = self.len();
         self.slot[k] = s as u32;
-        self.i.push(self.pair_i[k]);
-        self.j.push(self.pair_j[k]);
+        let image = self.pairs.image_of(k);
+        self.slots.push(self.pairs.i[k], self.pairs.j[k], image);
         if s.is_multiple_of(LANES) {
             self.history.push(HistoryLanes::default());
         }
         self.history[s / LANES].set(s % LANES, h);
         self.elastic_normal.push(0.0);
         self.total_normal.push(0.0);
-        s
+    }
+
+    /// Gives candidate `c`, found touching, a slot with a fresh history,
+    /// and takes it off the watch.
+    pub fn open_candidate(&mut self, c: usize) {
+        let k = self.candidate_pair[c] as usize;
+        // A NaN position makes a watched-off candidate "touch" again; the
+        // next kick reports the NaN.
+        if self.slot[k] == self.unslotted() {
+            self.open(k, &NO_CONTACT);
+        }
+        for column in &mut self.candidates.image {
+            column[c] = FAR;
+        }
     }
 
     fn history(&self, s: usize) -> ContactHistory {
@@ -156,8 +215,8 @@ impl Contacts {
             .map(|&s| {
                 let s = s as usize;
                 Contact {
-                    i: self.i[s],
-                    j: self.j[s],
+                    i: self.slots.i[s],
+                    j: self.slots.j[s],
                     history: self.history(s),
                     elastic_normal: self.elastic_normal[s],
                     total_normal: self.total_normal[s],
@@ -263,6 +322,7 @@ impl ContactStore {
                 self.chunks[k / chunk_len].open(k % chunk_len, history);
             }
         }
+        self.chunks.iter_mut().for_each(Contacts::watch_the_rest);
         self.carry.clear();
     }
 }
@@ -319,7 +379,34 @@ mod tests {
         assert_eq!(tangentials(&store), [(0, 5, 1.0), (4, 7, 3.0)]);
         let none = u32::MAX;
         assert_eq!(store.chunks[0].slot, [none, 0, none, 1, none]);
-        assert_eq!(store.chunks[0].j, [5, 7]);
+        assert_eq!(store.chunks[0].slots.j, [5, 7]);
+    }
+
+    #[test]
+    fn candidates_are_the_pairs_without_a_slot_until_they_get_one() {
+        let pairs = [pair(0, 1), pair(0, 2), pair(1, 2), pair(3, 4)];
+        let mut store = ContactStore::default();
+        store.stash_records(
+            &[ContactRecord {
+                i: 0,
+                j: 2,
+                branch: DVec3::new(0.99, 0.0, 0.0),
+                normal_force: 1.0,
+                tangential: DVec3::ZERO,
+            }],
+            1.0,
+        );
+        store.restore(&pairs, 1);
+        let contacts = &mut store.chunks[0];
+        assert_eq!(contacts.slot, [u32::MAX, 0, u32::MAX, u32::MAX]);
+        assert_eq!(contacts.candidates.j, [1, 2, 4]);
+        contacts.open_candidate(1);
+        assert_eq!(contacts.slot, [u32::MAX, 0, 1, u32::MAX]);
+        assert_eq!(contacts.slots.i, [0, 1]);
+        assert_eq!(contacts.candidates.image[0], [0, FAR, 0]);
+        // Found again (a NaN): no second slot.
+        contacts.open_candidate(1);
+        assert_eq!(contacts.len(), 2);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use isopack_contact::{
 };
 use rayon::prelude::*;
 
-use crate::contacts::{load_lanes, ContactStore, Contacts, NO_CONTACT};
+use crate::contacts::{load_lanes, ContactStore, Contacts, PairColumns};
 
 #[cfg(target_arch = "x86_64")]
 mod simd;
@@ -141,10 +141,8 @@ fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
 ) {
     let new = find::<AVX512>(view, contacts);
     for m in 0..new {
-        let k = contacts.new[m] as usize;
-        let s = contacts.open(k, &NO_CONTACT);
-        let r = separation(view, contacts, k);
-        (contacts.r[0][s], contacts.r[1][s], contacts.r[2][s]) = (r.x, r.y, r.z);
+        let c = contacts.new[m] as usize;
+        contacts.open_candidate(c);
     }
     let mut batch = Batch::default();
     let mut sums = LaneSums::default();
@@ -206,16 +204,16 @@ impl LaneSums {
             acc.virial += lane(&self.virial, l);
             if self.deepest[l] > acc.deepest.2 {
                 let s = self.deepest_slot[l];
-                acc.deepest = (contacts.i[s], contacts.j[s], self.deepest[l]);
+                acc.deepest = (contacts.slots.i[s], contacts.slots.j[s], self.deepest[l]);
             }
         }
     }
 }
 
-/// Geometry pass: the separation r_ij of every listed pair (`view.s` not
-/// empty), stored in its slot, and in `contacts.new` the pairs that touch
-/// (|r_ij| < a) without a slot, ascending; returns how many. With `AVX512`,
-/// eight pairs at a time ([`simd::find_avx512`]); the same bits either way.
+/// Geometry pass: the candidates (`contacts.candidates`) that touch
+/// (|r_ij| < a), in `contacts.new`, ascending; returns how many. `view.s`
+/// must not be empty. With `AVX512`, eight candidates at a time
+/// ([`simd::find_avx512`]); the same bits either way.
 #[inline(always)]
 #[allow(
     unsafe_code,
@@ -231,36 +229,35 @@ fn find<const AVX512: bool>(view: &BeadView<'_>, contacts: &mut Contacts) -> usi
     find_from(view, contacts, 0, 0)
 }
 
-/// Separation r_ij = L (s_j − s_i + image) of chunk pair `k`, in a.
+/// Separation r_ij = L (s_j − s_i + image) of pair `k` of `pairs`, in a.
 #[inline(always)]
-fn separation(view: &BeadView<'_>, contacts: &Contacts, k: usize) -> DVec3 {
-    let (i, j) = (contacts.pair_i[k] as usize, contacts.pair_j[k] as usize);
+fn separation(view: &BeadView<'_>, pairs: &PairColumns, k: usize) -> DVec3 {
+    let (i, j) = (pairs.i[k] as usize, pairs.j[k] as usize);
     let image = DVec3::new(
-        f64::from(contacts.image[0][k]),
-        f64::from(contacts.image[1][k]),
-        f64::from(contacts.image[2][k]),
+        f64::from(pairs.image[0][k]),
+        f64::from(pairs.image[1][k]),
+        f64::from(pairs.image[2][k]),
     );
     view.lengths * (view.s[j] - view.s[i] + image)
 }
 
-/// [`find`] one pair at a time, from pair `first`, with `new` pairs found
-/// before it; branch-free (whether a listed pair touches is a coin toss the
-/// branch predictor loses): a pair without a slot writes its separation to
-/// the sink. A NaN separation counts as touching, so that the NaN reaches
-/// the forces and the next kick reports it.
+/// Whether a separation is a contact. A NaN separation counts as touching,
+/// so that the NaN reaches the forces and the next kick reports it.
+#[inline(always)]
+fn touches(r: DVec3) -> bool {
+    let apart = r.length_squared() >= 1.0;
+    !apart
+}
+
+/// [`find`] one candidate at a time, from candidate `first`, with `new`
+/// found before it; branch-free (whether a pair touches is a coin toss the
+/// branch predictor loses).
 #[inline(always)]
 fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new: usize) -> usize {
-    let unslotted = contacts.unslotted();
-    let sink = contacts.pairs();
-    for k in first..contacts.pairs() {
-        let r = separation(view, contacts, k);
-        let slot = contacts.slot[k];
-        let s = (slot as usize).min(sink);
-        (contacts.r[0][s], contacts.r[1][s], contacts.r[2][s]) = (r.x, r.y, r.z);
-        contacts.new[new] = k as u32;
-        let apart = r.length_squared() >= 1.0;
-        let touching = !apart;
-        new += usize::from(touching & (slot == unslotted));
+    for c in first..contacts.candidates.len() {
+        let r = separation(view, &contacts.candidates, c);
+        contacts.new[new] = c as u32;
+        new += usize::from(touches(r));
     }
     new
 }
@@ -271,6 +268,8 @@ fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new
 struct Batch {
     i: [u32; LANES],
     j: [u32; LANES],
+    /// Image of j seen from i.
+    image: [[i8; LANES]; 3],
     /// r_ij, in a.
     r: [[f64; LANES]; 3],
     /// L (ṡ_i − ṡ_j), in a/τ.
@@ -290,7 +289,8 @@ struct Batch {
 impl Batch {
     /// Loads the slots `start ..` of the chunk; lanes past the end get two
     /// beads apart (no force). With `AVX512`, the loads through bead indices
-    /// are gathers ([`simd::gather_avx512`]), same bits.
+    /// are gathers ([`simd::gather_avx512`]), same bits: r_ij is computed
+    /// as in [`separation`].
     #[inline(always)]
     #[allow(
         unsafe_code,
@@ -302,12 +302,12 @@ impl Batch {
         contacts: &Contacts,
         start: usize,
     ) {
-        self.i = load_lanes(&contacts.i, start, 0);
-        self.j = load_lanes(&contacts.j, start, 0);
-        let slots = contacts.len();
-        self.r[0] = load_lanes(&contacts.r[0][..slots], start, 2.0);
-        self.r[1] = load_lanes(&contacts.r[1][..slots], start, 0.0);
-        self.r[2] = load_lanes(&contacts.r[2][..slots], start, 0.0);
+        let slots = &contacts.slots;
+        self.i = load_lanes(&slots.i, start, 0);
+        self.j = load_lanes(&slots.j, start, 0);
+        for (lanes, column) in self.image.iter_mut().zip(&slots.image) {
+            *lanes = load_lanes(column, start, 0);
+        }
         #[cfg(target_arch = "x86_64")]
         if AVX512 {
             // SAFETY: as in `find`; the bead indices are in range.
@@ -317,13 +317,27 @@ impl Batch {
         }
         #[cfg(not(target_arch = "x86_64"))]
         self.load::<FRICTION>(view);
+        for l in (contacts.len() - start).min(LANES)..LANES {
+            set_lane(&mut self.r, l, DVec3::new(2.0, 0.0, 0.0));
+        }
     }
 
-    /// The velocities and spins of the lanes' beads, one lane at a time.
+    /// The separations of the lanes' pairs, and the velocities and spins of
+    /// their beads, one lane at a time.
     #[inline(always)]
     fn load<const FRICTION: bool>(&mut self, view: &BeadView<'_>) {
         for l in 0..LANES {
             let (i, j) = (self.i[l] as usize, self.j[l] as usize);
+            let image = DVec3::new(
+                f64::from(self.image[0][l]),
+                f64::from(self.image[1][l]),
+                f64::from(self.image[2][l]),
+            );
+            set_lane(
+                &mut self.r,
+                l,
+                view.lengths * (view.s[j] - view.s[i] + image),
+            );
             let velocity = view.lengths * (view.sdot[i] - view.sdot[j]);
             set_lane(&mut self.bead_velocity, l, velocity);
             if FRICTION {

@@ -6,9 +6,9 @@
 use std::arch::x86_64::{
     __m128i, __m256i, __m512d, _mm256_add_epi32, _mm256_cvtepi8_epi32, _mm256_loadu_si256,
     _mm256_min_epu32, _mm256_set1_epi32, _mm256_setr_epi32, _mm512_add_pd, _mm512_castsi256_si512,
-    _mm512_cmp_pd_mask, _mm512_cmpeq_epi32_mask, _mm512_cvtepi32_pd, _mm512_i32gather_pd,
-    _mm512_mask_compressstoreu_epi32, _mm512_mask_i32scatter_pd, _mm512_mul_pd, _mm512_set1_pd,
-    _mm512_storeu_pd, _mm512_sub_pd, _mm_loadl_epi64, _CMP_NGE_UQ,
+    _mm512_cmp_pd_mask, _mm512_cvtepi32_pd, _mm512_i32gather_pd, _mm512_mask_compressstoreu_epi32,
+    _mm512_mul_pd, _mm512_set1_pd, _mm512_setzero_pd, _mm512_storeu_pd, _mm512_sub_pd,
+    _mm_loadl_epi64, _CMP_NGE_UQ,
 };
 
 use super::{find_from, Batch, BeadView, Contacts, LANES};
@@ -16,8 +16,9 @@ use super::{find_from, Batch, BeadView, Contacts, LANES};
 /// Pairs per group: one 512-bit register of f64.
 const GROUP: usize = 8;
 
-/// [`super::find`] eight pairs at a time, the rest one at a time. The same
-/// IEEE operations in the same order as [`find_from`], so the same bits.
+/// [`super::find`] eight candidates at a time, the rest one at a time. The
+/// same IEEE operations in the same order as [`find_from`], so the same
+/// bits.
 ///
 /// # Safety
 /// The processor must have AVX-512F.
@@ -27,63 +28,72 @@ const GROUP: usize = 8;
     reason = "gathers through bead indices and unaligned column loads"
 )]
 pub(super) unsafe fn find_avx512(view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
-    let pairs = contacts.pairs();
-    let groups = pairs / GROUP;
-    let s = view.s.as_ptr().cast::<f64>();
-    // Every index is clamped to the last bead, so each gather stays inside
-    // `view.s` (not empty: the caller has beads).
-    let last = _mm256_set1_epi32(view.s.len() as i32 - 1);
-    let lengths = view.lengths.to_array().map(|l| _mm512_set1_pd(l));
-    let one = _mm512_set1_pd(1.0);
-    let unslotted = _mm256_set1_epi32(contacts.unslotted() as i32);
+    let pairs = &contacts.candidates;
+    let groups = pairs.len() / GROUP;
     let lane_offsets = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     let mut new = 0;
     for g in 0..groups {
         let k = g * GROUP;
-        // SAFETY: k + GROUP ≤ pairs, the length of every per-pair column.
-        let (i, j, slot) = unsafe {
+        // SAFETY: k + GROUP ≤ the length of every candidate column.
+        let (i, j, image) = unsafe {
             (
-                _mm256_loadu_si256(contacts.pair_i.as_ptr().add(k).cast::<__m256i>()),
-                _mm256_loadu_si256(contacts.pair_j.as_ptr().add(k).cast::<__m256i>()),
-                _mm256_loadu_si256(contacts.slot.as_ptr().add(k).cast::<__m256i>()),
+                _mm256_loadu_si256(pairs.i.as_ptr().add(k).cast::<__m256i>()),
+                _mm256_loadu_si256(pairs.j.as_ptr().add(k).cast::<__m256i>()),
+                pairs.image.each_ref().map(|c| c.as_ptr().add(k)),
             )
         };
-        let (oi, oj) = (vector_offsets(i, last), vector_offsets(j, last));
-        let mut r = [_mm512_set1_pd(0.0); 3];
-        for c in 0..3 {
-            // SAFETY: 3·b + c < 3·len(s) for every clamped bead b; k + GROUP
-            // ≤ pairs for the image column.
-            let (si, sj, image) = unsafe {
-                (
-                    _mm512_i32gather_pd::<8>(oi, s.add(c)),
-                    _mm512_i32gather_pd::<8>(oj, s.add(c)),
-                    image_lanes(contacts.image[c].as_ptr().add(k)),
-                )
-            };
-            r[c] = _mm512_mul_pd(lengths[c], _mm512_add_pd(_mm512_sub_pd(sj, si), image));
-        }
-        let wide = |v: __m256i| _mm512_castsi256_si512(v);
-        let free = _mm512_cmpeq_epi32_mask(wide(slot), wide(unslotted)) as u8;
-        for (c, r) in r.iter().enumerate() {
-            // SAFETY: slots are below the length of `contacts.r[c]`; lanes
-            // without a slot are masked off.
-            unsafe { _mm512_mask_i32scatter_pd::<8>(contacts.r[c].as_mut_ptr(), !free, slot, *r) };
-        }
+        // SAFETY: the images are 8 readable bytes each, as above.
+        let r = unsafe { separations(view, i, j, image) };
         let d2 = _mm512_add_pd(
             _mm512_add_pd(_mm512_mul_pd(r[0], r[0]), _mm512_mul_pd(r[1], r[1])),
             _mm512_mul_pd(r[2], r[2]),
         );
-        let touching = _mm512_cmp_pd_mask::<_CMP_NGE_UQ>(d2, one);
-        let found = touching & free;
+        let found = _mm512_cmp_pd_mask::<_CMP_NGE_UQ>(d2, _mm512_set1_pd(1.0));
         let ks = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane_offsets);
-        // SAFETY: `new` ≤ k, and `contacts.new` has room for every pair.
+        // SAFETY: `new` ≤ k, and `contacts.new` has room for every
+        // candidate.
         unsafe {
             let out = contacts.new.as_mut_ptr().add(new).cast::<i32>();
-            _mm512_mask_compressstoreu_epi32(out, u16::from(found), wide(ks));
+            _mm512_mask_compressstoreu_epi32(out, u16::from(found), _mm512_castsi256_si512(ks));
         }
         new += found.count_ones() as usize;
     }
     find_from(view, contacts, groups * GROUP, new)
+}
+
+/// r_ij = L (s_j − s_i + image) of eight pairs, as [`super::separation`].
+///
+/// # Safety
+/// Each `image` pointer must have 8 readable bytes.
+#[inline]
+#[target_feature(enable = "avx512f")]
+#[allow(unsafe_code, reason = "gathers through bead indices")]
+unsafe fn separations(
+    view: &BeadView<'_>,
+    i: __m256i,
+    j: __m256i,
+    image: [*const i8; 3],
+) -> [__m512d; 3] {
+    let s = view.s.as_ptr().cast::<f64>();
+    // Every index is clamped to the last bead, so each gather stays inside
+    // `view.s` (not empty: the caller has beads).
+    let last = _mm256_set1_epi32(view.s.len() as i32 - 1);
+    let (oi, oj) = (vector_offsets(i, last), vector_offsets(j, last));
+    let mut r = [_mm512_setzero_pd(); 3];
+    for (c, r) in r.iter_mut().enumerate() {
+        // SAFETY: 3·b + c < 3·len(s) for every clamped bead b; the caller
+        // vouches for the images.
+        let (si, sj, image) = unsafe {
+            (
+                _mm512_i32gather_pd::<8>(oi, s.add(c)),
+                _mm512_i32gather_pd::<8>(oj, s.add(c)),
+                image_lanes(image[c]),
+            )
+        };
+        let l = _mm512_set1_pd(view.lengths[c]);
+        *r = _mm512_mul_pd(l, _mm512_add_pd(_mm512_sub_pd(sj, si), image));
+    }
+    r
 }
 
 /// Offsets in f64 of the beads `b` (clamped to `last`) in a `[DVec3]`.
@@ -94,8 +104,8 @@ fn vector_offsets(b: __m256i, last: __m256i) -> __m256i {
     _mm256_add_epi32(_mm256_add_epi32(b, b), b)
 }
 
-/// [`Batch::load`] eight lanes at a time: L (ṡ_i − ṡ_j) and ω_i + ω_j of
-/// the lanes' beads.
+/// [`Batch::load`] eight lanes at a time: r_ij of the lanes' pairs, and
+/// L (ṡ_i − ṡ_j) and ω_i + ω_j of their beads.
 ///
 /// # Safety
 /// The processor must have AVX-512F; the batch's bead indices must be in
@@ -114,10 +124,15 @@ pub(super) unsafe fn gather_avx512<const FRICTION: bool>(batch: &mut Batch, view
             // SAFETY: g + GROUP ≤ LANES.
             unsafe { _mm256_loadu_si256(lanes.as_ptr().add(g).cast::<__m256i>()) }
         };
-        let (oi, oj) = (
-            vector_offsets(load(&batch.i), last),
-            vector_offsets(load(&batch.j), last),
-        );
+        let (i, j) = (load(&batch.i), load(&batch.j));
+        let image = batch.image.each_ref().map(|c| c[g..].as_ptr());
+        // SAFETY: g + GROUP ≤ LANES, so each run of image lanes has 8 bytes.
+        let r = unsafe { separations(view, i, j, image) };
+        for (c, r) in r.iter().enumerate() {
+            // SAFETY: g + GROUP ≤ LANES.
+            unsafe { _mm512_storeu_pd(batch.r[c].as_mut_ptr().add(g), *r) };
+        }
+        let (oi, oj) = (vector_offsets(i, last), vector_offsets(j, last));
         for c in 0..3 {
             // SAFETY: clamped bead offsets 3·b + c are below 3·len(s);
             // g + GROUP ≤ LANES for the stores.
