@@ -278,6 +278,20 @@ impl ContactStore {
         self.chunks.iter().flat_map(Contacts::touching)
     }
 
+    /// The beads of the deepest contact (for the error that reports it).
+    pub fn deepest_pair(&self) -> (u32, u32) {
+        let mut deepest = (0, 0, f64::NEG_INFINITY);
+        for chunk in &self.chunks {
+            for s in 0..chunk.len() {
+                let h = chunk.history(s).overlap;
+                if h > deepest.2 {
+                    deepest = (chunk.slots.i[s], chunk.slots.j[s], h);
+                }
+            }
+        }
+        (deepest.0, deepest.1)
+    }
+
     /// Keeps the histories of the touching pairs before the list is rebuilt.
     pub fn stash(&mut self) {
         self.carry.clear();

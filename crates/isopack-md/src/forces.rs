@@ -37,8 +37,9 @@ pub(crate) struct Accumulator {
     pub torque: Vec<DVec3>,
     /// Diagonal of Σ F_ij ⊗ r_ij (total contact forces), in a³P.
     pub virial: DVec3,
-    /// Deepest contact seen: (i, j, h).
-    pub deepest: (u32, u32, f64),
+    /// Deepest deflection h seen, in a (NaN deflections are left to the
+    /// kick, which reports the NaN velocity they cause).
+    pub deepest: f64,
 }
 
 impl Accumulator {
@@ -53,7 +54,7 @@ impl Accumulator {
         self.torque.clear();
         self.torque.resize(n, DVec3::ZERO);
         self.virial = DVec3::ZERO;
-        self.deepest = (0, 0, 0.0);
+        self.deepest = 0.0;
     }
 }
 
@@ -150,21 +151,20 @@ fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
         batch.gather::<FRICTION, AVX512>(view, contacts, start);
         batch.evaluate::<FRICTION>(law, view, &mut contacts.history[block]);
         batch.scatter::<FRICTION>(contacts, start, acc);
-        sums.add(&batch, start);
+        sums.add(&batch);
     }
-    sums.reduce_into(contacts, acc);
+    sums.reduce_into(acc);
 }
 
-/// Per-lane running sums of the virial and per-lane deepest contacts,
+/// Per-lane running sums of the virial and per-lane deepest deflections,
 /// reduced once per evaluation: summing lane by lane into one total would
 /// chain every addition on the previous one. Lanes past the end of the
 /// slots carry no force and no deflection, so they add nothing.
 #[derive(Debug)]
 struct LaneSums {
     virial: [[f64; LANES]; 3],
-    /// Deepest deflection seen in each lane, and its slot.
+    /// Deepest deflection seen in each lane.
     deepest: [f64; LANES],
-    deepest_slot: [usize; LANES],
 }
 
 impl Default for LaneSums {
@@ -172,40 +172,33 @@ impl Default for LaneSums {
         LaneSums {
             virial: [[0.0; LANES]; 3],
             deepest: [0.0; LANES],
-            deepest_slot: [0; LANES],
         }
     }
 }
 
 impl LaneSums {
     #[inline(always)]
-    fn add(&mut self, batch: &Batch, start: usize) {
+    fn add(&mut self, batch: &Batch) {
         for c in 0..3 {
             for l in 0..LANES {
                 self.virial[c][l] += batch.virial[c][l];
             }
         }
         for l in 0..LANES {
-            let overlap = batch.kinematics.overlap[l];
-            let deeper = overlap > self.deepest[l];
-            self.deepest[l] = if deeper { overlap } else { self.deepest[l] };
-            self.deepest_slot[l] = if deeper {
-                start + l
-            } else {
-                self.deepest_slot[l]
-            };
+            self.deepest[l] = self.deepest[l].max(batch.kinematics.overlap[l]);
         }
     }
 
-    /// Adds the lanes in lane order; the deepest contact is the first lane's
-    /// of the deepest deflection.
-    fn reduce_into(&self, contacts: &Contacts, acc: &mut Accumulator) {
+    /// Adds the lanes in lane order.
+    fn reduce_into(&self, acc: &mut Accumulator) {
         for l in 0..LANES {
             acc.virial += lane(&self.virial, l);
-            if self.deepest[l] > acc.deepest.2 {
-                let s = self.deepest_slot[l];
-                acc.deepest = (contacts.slots.i[s], contacts.slots.j[s], self.deepest[l]);
-            }
+            let shallower = self.deepest[l] <= acc.deepest;
+            acc.deepest = if shallower {
+                acc.deepest
+            } else {
+                self.deepest[l]
+            };
         }
     }
 }

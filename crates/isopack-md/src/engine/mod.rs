@@ -408,16 +408,15 @@ impl Md {
                 *t += *u;
             }
             total.virial += other.virial;
-            if other.deepest.2 > total.deepest.2 {
-                total.deepest = other.deepest;
-            }
+            total.deepest = total.deepest.max(other.deepest);
         }
         for ExternalForce { bead, force } in &self.params.external_forces {
             total.force[*bead as usize] += *force;
         }
         self.virial = total.virial;
-        let (i, j, overlap) = total.deepest;
+        let overlap = total.deepest;
         if overlap > self.params.max_overlap {
+            let (i, j) = self.store.deepest_pair();
             return Err(MdError::Overlap {
                 step: self.step,
                 i,
