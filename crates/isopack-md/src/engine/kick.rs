@@ -114,14 +114,28 @@ fn spins_avx512(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]
 
 #[inline(always)]
 fn spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
-    // ω·0 is 0 for a finite ω and NaN otherwise: one multiplication and a
-    // compare per component, no bit tests.
-    let mut witness = 0.0;
-    for (w, (m, t)) in omega.iter_mut().zip(mobility.iter().zip(torque)) {
-        *w += (hi * m) * *t;
-        witness += (*w * 0.0).element_sum();
+    let one = |w: &mut DVec3, m: f64, t: DVec3| {
+        *w += (hi * m) * t;
+        w.abs().cmplt(DVec3::INFINITY).all()
+    };
+    let mut finite = true;
+    let mut w = omega.chunks_exact_mut(GROUP);
+    let mut m = mobility.chunks_exact(GROUP);
+    let mut t = torque.chunks_exact(GROUP);
+    for ((w, m), t) in (&mut w).zip(&mut m).zip(&mut t) {
+        for q in 0..GROUP {
+            finite &= one(&mut w[q], m[q], t[q]);
+        }
     }
-    witness == 0.0
+    let rest = w
+        .into_remainder()
+        .iter_mut()
+        .zip(m.remainder())
+        .zip(t.remainder());
+    for ((w, m), t) in rest {
+        finite &= one(w, *m, *t);
+    }
+    finite
 }
 
 #[cfg(test)]
