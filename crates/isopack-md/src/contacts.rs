@@ -1,8 +1,17 @@
-//! Per-pair contact state, stored in flat arrays parallel to the Verlet list,
-//! and carried over neighbour-list rebuilds.
+//! Contact state: one slot per pair that has touched since the last
+//! neighbour-list build, stored as columns (one array per component) or, for
+//! the histories, as blocks of [`LANES`] slots in the layout the contact law
+//! reads; one set per chunk of the contact loop; carried over list rebuilds.
+//!
+//! Why slots: a pair keeps its slot while it stays listed, touching or not,
+//! so the contact loop updates histories in place, a block at a time, and
+//! no step moves them. A pair that separates simply evaluates as apart (the
+//! law then leaves it a fresh history: no force, T = 0, h = 0); a pair that
+//! touches for the first time gets the next free slot. At each list build
+//! the slots are laid out afresh, in list order, for the touching pairs.
 
 use glam::DVec3;
-use isopack_contact::ContactHistory;
+use isopack_contact::{ContactHistory, ForceLanes, HistoryLanes, LANES};
 use isopack_core::ContactRecord;
 
 use isopack_neighbors::NeighborPair;
@@ -14,36 +23,280 @@ pub(crate) const NO_CONTACT: ContactHistory = ContactHistory {
     overlap: 0.0,
 };
 
-/// Contact data, one entry per listed pair (same order as the pair list).
+/// One component per slot.
+type Column = Vec<f64>;
+
+/// Pairs of beads as columns: beads i < j and the image of j seen from i.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PairColumns {
+    pub i: Vec<u32>,
+    pub j: Vec<u32>,
+    /// In cell lengths, per axis.
+    pub image: [Vec<i8>; 3],
+}
+
+impl PairColumns {
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    fn clear(&mut self) {
+        self.i.clear();
+        self.j.clear();
+        self.image.iter_mut().for_each(Vec::clear);
+    }
+
+    fn reserve(&mut self, len: usize) {
+        self.i.reserve(len);
+        self.j.reserve(len);
+        self.image.iter_mut().for_each(|c| c.reserve(len));
+    }
+
+    fn push(&mut self, i: u32, j: u32, image: [i8; 3]) {
+        self.i.push(i);
+        self.j.push(j);
+        for (column, &n) in self.image.iter_mut().zip(&image) {
+            column.push(n);
+        }
+    }
+
+    fn image_of(&self, k: usize) -> [i8; 3] {
+        [self.image[0][k], self.image[1][k], self.image[2][k]]
+    }
+
+    fn heap_bytes(&self) -> usize {
+        (self.i.capacity() + self.j.capacity()) * size_of::<u32>()
+            + self.image.iter().map(Vec::capacity).sum::<usize>()
+    }
+}
+
+/// An image no pair has: a candidate given a slot gets it, so that it is
+/// never found touching again (127 cell lengths away).
+const FAR: i8 = i8::MAX;
+
+/// The pairs of one chunk of the list and their contact slots.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Contacts {
+    /// The listed pairs.
+    pub pairs: PairColumns,
+    /// Slot of each listed pair; [`Self::unslotted`] for none.
+    pub slot: Vec<u32>,
+    /// The pairs without a slot at the list build, which the geometry pass
+    /// watches for new contacts (one that gets a slot gets the image
+    /// [`FAR`]), and their indices in `pairs`.
+    pub candidates: PairColumns,
+    candidate_pair: Vec<u32>,
+    /// Scratch of the geometry pass: the candidates found touching (room
+    /// for every candidate, and one more).
+    pub new: Vec<u32>,
+    /// The pairs of the slots.
+    pub slots: PairColumns,
+    /// Histories, slot s in lane s % LANES of block s / LANES (the lanes
+    /// past the last slot are scratch).
+    pub history: Vec<HistoryLanes<LANES>>,
+    /// Elastic (Hertz) normal force N, in a²P.
+    elastic_normal: Column,
+    /// Total normal force (elastic + viscous, clamped ≥ 0), in a²P.
+    total_normal: Column,
+}
+
+/// A touching contact as the observables read it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Contact {
+    pub i: u32,
+    pub j: u32,
+    pub history: ContactHistory,
+    pub elastic_normal: f64,
+    pub total_normal: f64,
+}
+
+impl Contacts {
+    /// Listed pairs in the chunk.
+    pub fn pairs(&self) -> usize {
+        self.slot.len()
+    }
+
+    /// Slots in use.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// The slot index meaning "none".
+    pub fn unslotted(&self) -> u32 {
+        u32::MAX
+    }
+
+    fn heap_bytes(&self) -> usize {
+        let columns = [&self.elastic_normal, &self.total_normal];
+        let indices = [&self.slot, &self.candidate_pair, &self.new];
+        self.pairs.heap_bytes()
+            + self.candidates.heap_bytes()
+            + self.slots.heap_bytes()
+            + columns.map(Vec::capacity).iter().sum::<usize>() * size_of::<f64>()
+            + indices.map(Vec::capacity).iter().sum::<usize>() * size_of::<u32>()
+            + self.history.capacity() * size_of::<HistoryLanes<LANES>>()
+    }
+
+    /// The listed pairs `pairs` and no slots; capacity for a slot per pair,
+    /// so that no evaluation allocates.
+    fn relisted(&mut self, pairs: &[NeighborPair]) {
+        let len = pairs.len();
+        self.pairs.clear();
+        self.pairs.reserve(len);
+        for p in pairs {
+            self.pairs.push(p.i, p.j, p.image);
+        }
+        self.slot.clear();
+        self.slot.resize(len, self.unslotted());
+        self.slots.clear();
+        self.slots.reserve(len);
+        for c in [&mut self.elastic_normal, &mut self.total_normal] {
+            c.clear();
+            c.reserve(len);
+        }
+        self.history.clear();
+        self.history.reserve(len.div_ceil(LANES));
+    }
+
+    /// Lists the pairs still without a slot as the candidates (after the
+    /// slots of a list build are opened).
+    fn watch_the_rest(&mut self) {
+        self.candidates.clear();
+        self.candidate_pair.clear();
+        for k in 0..self.pairs() {
+            if self.slot[k] == self.unslotted() {
+                let image = self.pairs.image_of(k);
+                self.candidates
+                    .push(self.pairs.i[k], self.pairs.j[k], image);
+                self.candidate_pair.push(k as u32);
+            }
+        }
+        self.new.clear();
+        self.new.resize(self.candidates.len() + 1, 0);
+    }
+
+    /// Gives chunk pair `k` the next slot, with history `h`.
+    fn open(&mut self, k: usize, h: &ContactHistory) {
+        let s = self.len();
+        self.slot[k] = s as u32;
+        let image = self.pairs.image_of(k);
+        self.slots.push(self.pairs.i[k], self.pairs.j[k], image);
+        if s.is_multiple_of(LANES) {
+            self.history.push(HistoryLanes::default());
+        }
+        self.history[s / LANES].set(s % LANES, h);
+        self.elastic_normal.push(0.0);
+        self.total_normal.push(0.0);
+    }
+
+    /// Gives candidate `c`, found touching, a slot with a fresh history,
+    /// and takes it off the watch.
+    pub fn open_candidate(&mut self, c: usize) {
+        let k = self.candidate_pair[c] as usize;
+        // A NaN position makes a watched-off candidate "touch" again; the
+        // next kick reports the NaN.
+        if self.slot[k] == self.unslotted() {
+            self.open(k, &NO_CONTACT);
+        }
+        for column in &mut self.candidates.image {
+            column[c] = FAR;
+        }
+    }
+
+    fn history(&self, s: usize) -> ContactHistory {
+        self.history[s / LANES].get(s % LANES)
+    }
+
+    /// The pairs whose last evaluation found them touching, in list order
+    /// (a NaN deflection, from a NaN position, is not touching).
+    pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
+        (self.slot.iter())
+            .filter(|&&s| s != self.unslotted() && self.history(s as usize).overlap > 0.0)
+            .map(|&s| {
+                let s = s as usize;
+                Contact {
+                    i: self.slots.i[s],
+                    j: self.slots.j[s],
+                    history: self.history(s),
+                    elastic_normal: self.elastic_normal[s],
+                    total_normal: self.total_normal[s],
+                }
+            })
+    }
+
+    /// Stores the first `len` lanes of a batch's normal forces at slots
+    /// `start ..`.
+    #[inline(always)]
+    pub fn store_forces(&mut self, start: usize, len: usize, force: &ForceLanes<LANES>) {
+        store_lanes(&mut self.elastic_normal, start, &force.elastic_normal, len);
+        store_lanes(&mut self.total_normal, start, &force.normal, len);
+    }
+}
+
+/// Loads `LANES` values of `column` from `start`, `pad` past its end.
+#[inline(always)]
+pub(crate) fn load_lanes<T: Copy>(column: &[T], start: usize, pad: T) -> [T; LANES] {
+    match column.get(start..start + LANES) {
+        Some(full) => full.try_into().expect("LANES long"),
+        None => {
+            let mut lanes = [pad; LANES];
+            let rest = &column[start..];
+            lanes[..rest.len()].copy_from_slice(rest);
+            lanes
+        }
+    }
+}
+
+/// Stores the first `len` of `lanes` into `column` from `start`.
+#[inline(always)]
+fn store_lanes(column: &mut [f64], start: usize, lanes: &[f64; LANES], len: usize) {
+    if len == LANES {
+        column[start..start + LANES].copy_from_slice(lanes);
+    } else {
+        column[start..start + len].copy_from_slice(&lanes[..len]);
+    }
+}
+
+/// Contact data of the whole list: one [`Contacts`] per chunk of the contact
+/// loop (consecutive runs of pairs), and the scratch of a rebuild.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ContactStore {
-    /// Tangential force, normal and deflection at the last force evaluation.
-    pub history: Vec<ContactHistory>,
-    /// Elastic (Hertz) normal force N at the last force evaluation, in a²P.
-    pub elastic_normal: Vec<f64>,
-    /// Total normal force (elastic + viscous, clamped ≥ 0), in a²P.
-    pub total_normal: Vec<f64>,
-    /// Scratch: histories of touching pairs, sorted by (i, j), kept across a
-    /// rebuild.
+    pub chunks: Vec<Contacts>,
+    /// Histories of touching pairs, sorted by (i, j), kept across a rebuild.
     carry: Vec<(u32, u32, ContactHistory)>,
 }
 
 impl ContactStore {
     /// Heap memory held, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        self.history.capacity() * size_of::<ContactHistory>()
-            + (self.elastic_normal.capacity() + self.total_normal.capacity()) * size_of::<f64>()
+        self.chunks.iter().map(Contacts::heap_bytes).sum::<usize>()
             + self.carry.capacity() * size_of::<(u32, u32, ContactHistory)>()
     }
 
-    /// Keeps the histories of the touching pairs of `pairs` before the list
-    /// is rebuilt.
-    pub fn stash(&mut self, pairs: &[NeighborPair]) {
-        self.carry.clear();
-        for (p, h) in pairs.iter().zip(&self.history) {
-            if h.overlap > 0.0 {
-                self.carry.push((p.i, p.j, *h));
+    /// The touching contacts, in list order.
+    pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
+        self.chunks.iter().flat_map(Contacts::touching)
+    }
+
+    /// The beads of the deepest contact (for the error that reports it).
+    pub fn deepest_pair(&self) -> (u32, u32) {
+        let mut deepest = (0, 0, f64::NEG_INFINITY);
+        for chunk in &self.chunks {
+            for s in 0..chunk.len() {
+                let h = chunk.history(s).overlap;
+                if h > deepest.2 {
+                    deepest = (chunk.slots.i[s], chunk.slots.j[s], h);
+                }
             }
+        }
+        (deepest.0, deepest.1)
+    }
+
+    /// Keeps the histories of the touching pairs before the list is rebuilt.
+    pub fn stash(&mut self) {
+        self.carry.clear();
+        for c in self.chunks.iter().flat_map(Contacts::touching) {
+            self.carry.push((c.i, c.j, c.history));
         }
     }
 
@@ -64,26 +317,26 @@ impl ContactStore {
         }
     }
 
-    /// Lays out fresh arrays for the new list `pairs` and merges the stashed
-    /// histories into them, in linear time (both are sorted by (i, j)).
-    /// Stashed pairs absent from the new list are dropped.
-    pub fn restore(&mut self, pairs: &[NeighborPair]) {
-        let len = pairs.len();
-        self.history.clear();
-        self.history.resize(len, NO_CONTACT);
-        self.elastic_normal.clear();
-        self.elastic_normal.resize(len, 0.0);
-        self.total_normal.clear();
-        self.total_normal.resize(len, 0.0);
+    /// Lays the stashed histories onto the new list `pairs`, cut into
+    /// `chunks` chunks, in linear time (both are sorted by (i, j)). Stashed
+    /// pairs absent from the new list are dropped.
+    pub fn restore(&mut self, pairs: &[NeighborPair], chunks: usize) {
+        let chunk_len = pairs.len().div_ceil(chunks).max(1);
+        self.chunks.resize_with(chunks, Contacts::default);
+        for (c, contacts) in self.chunks.iter_mut().enumerate() {
+            let first = (c * chunk_len).min(pairs.len());
+            contacts.relisted(&pairs[first..(first + chunk_len).min(pairs.len())]);
+        }
         let mut k = 0;
-        for &(i, j, history) in &self.carry {
-            while k < len && (pairs[k].i, pairs[k].j) < (i, j) {
+        for (i, j, history) in &self.carry {
+            while k < pairs.len() && (pairs[k].i, pairs[k].j) < (*i, *j) {
                 k += 1;
             }
-            if k < len && (pairs[k].i, pairs[k].j) == (i, j) {
-                self.history[k] = history;
+            if k < pairs.len() && (pairs[k].i, pairs[k].j) == (*i, *j) {
+                self.chunks[k / chunk_len].open(k % chunk_len, history);
             }
         }
+        self.chunks.iter_mut().for_each(Contacts::watch_the_rest);
         self.carry.clear();
     }
 }
@@ -108,20 +361,77 @@ mod tests {
         }
     }
 
+    impl Contacts {
+        fn set_history(&mut self, s: usize, h: &ContactHistory) {
+            self.history[s / LANES].set(s % LANES, h);
+        }
+    }
+
+    fn tangentials(store: &ContactStore) -> Vec<(u32, u32, f64)> {
+        store
+            .touching()
+            .map(|c| (c.i, c.j, c.history.tangential.y))
+            .collect()
+    }
+
     #[test]
     fn histories_follow_their_pair_across_a_rebuild() {
         let old = [pair(0, 1), pair(0, 5), pair(2, 3), pair(4, 7)];
         let mut store = ContactStore::default();
-        store.restore(&old);
-        store.history[1] = touching(1.0);
-        store.history[2] = touching(2.0);
-        store.history[3] = touching(3.0);
-        store.stash(&old);
+        store.stash_records(&[], 1.0);
+        store.restore(&old, 2);
+        // Slots opened out of list order, as contacts form.
+        store.chunks[1].open(1, &touching(3.0));
+        store.chunks[0].open(1, &touching(1.0));
+        store.chunks[1].open(0, &touching(2.0));
+        store.chunks[0].open(0, &NO_CONTACT);
+        assert_eq!(tangentials(&store), [(0, 5, 1.0), (2, 3, 2.0), (4, 7, 3.0)]);
+        store.stash();
         // (2, 3) left the list; (0, 5) and (4, 7) moved; new pairs appeared.
         let new = [pair(0, 2), pair(0, 5), pair(1, 9), pair(4, 7), pair(6, 8)];
-        store.restore(&new);
-        let t: Vec<f64> = store.history.iter().map(|h| h.tangential.y).collect();
-        assert_eq!(t, [0.0, 1.0, 0.0, 3.0, 0.0]);
-        assert_eq!(store.elastic_normal.len(), new.len());
+        store.restore(&new, 1);
+        assert_eq!(tangentials(&store), [(0, 5, 1.0), (4, 7, 3.0)]);
+        let none = u32::MAX;
+        assert_eq!(store.chunks[0].slot, [none, 0, none, 1, none]);
+        assert_eq!(store.chunks[0].slots.j, [5, 7]);
+    }
+
+    #[test]
+    fn candidates_are_the_pairs_without_a_slot_until_they_get_one() {
+        let pairs = [pair(0, 1), pair(0, 2), pair(1, 2), pair(3, 4)];
+        let mut store = ContactStore::default();
+        store.stash_records(
+            &[ContactRecord {
+                i: 0,
+                j: 2,
+                branch: DVec3::new(0.99, 0.0, 0.0),
+                normal_force: 1.0,
+                tangential: DVec3::ZERO,
+            }],
+            1.0,
+        );
+        store.restore(&pairs, 1);
+        let contacts = &mut store.chunks[0];
+        assert_eq!(contacts.slot, [u32::MAX, 0, u32::MAX, u32::MAX]);
+        assert_eq!(contacts.candidates.j, [1, 2, 4]);
+        contacts.open_candidate(1);
+        assert_eq!(contacts.slot, [u32::MAX, 0, 1, u32::MAX]);
+        assert_eq!(contacts.slots.i, [0, 1]);
+        assert_eq!(contacts.candidates.image[0], [0, FAR, 0]);
+        // Found again (a NaN): no second slot.
+        contacts.open_candidate(1);
+        assert_eq!(contacts.len(), 2);
+    }
+
+    #[test]
+    fn a_separated_slot_is_not_touching() {
+        let pairs = [pair(0, 1), pair(0, 2)];
+        let mut store = ContactStore::default();
+        store.restore(&pairs, 1);
+        let contacts = &mut store.chunks[0];
+        contacts.open(1, &touching(1.0));
+        contacts.open(0, &touching(2.0));
+        contacts.set_history(1, &NO_CONTACT);
+        assert_eq!(tangentials(&store), [(0, 2, 1.0)]);
     }
 }

@@ -1,5 +1,6 @@
 //! The MD engine: state, the velocity-Verlet step and the run loop.
 
+mod kick;
 mod observables;
 mod setup;
 
@@ -17,6 +18,7 @@ use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
 use isopack_neighbors::VerletList;
+use kick::{kick_spins, kick_velocities, VelocityKick};
 use setup::{bead_index, check_packing, mobility, thread_pool};
 
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
@@ -276,40 +278,34 @@ impl Md {
 
     /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
     /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
-    /// a displacement per step beyond half the skin.
+    /// a displacement per step beyond half the skin, naming the first such
+    /// bead.
     fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
         let l = self.cell.lengths();
-        let inv_l = 1.0 / l;
-        let frictional = self.law.friction().is_frictional();
         let limit = 0.5 * self.params.skin / self.dt;
-        let limit2 = limit * limit;
-        let mut kinetic = DVec3::ZERO;
+        let kick = VelocityKick {
+            h,
+            lengths: l,
+            limit2: limit * limit,
+        };
         let acc = &self.acc[0];
-        let mut too_fast = None;
-        for (b, (v, m)) in self.sdot.iter_mut().zip(&self.mobility).enumerate() {
-            *v += (h * m) * acc.force[b] * inv_l;
-            let real = *v * l;
-            let v2 = real * real;
-            kinetic += v2;
-            // Catches NaN as well as speeding beads.
-            if v2.element_sum().is_nan() || v2.element_sum() > limit2 {
-                too_fast = Some((b, real));
-                break;
-            }
+        let (kinetic, within) = kick_velocities(&kick, &mut self.sdot, &self.mobility, &acc.force);
+        if !within {
+            let speeding = |v: &DVec3| {
+                let within = (*v * l).length_squared() <= kick.limit2;
+                !within
+            };
+            let b = self.sdot.iter().position(speeding).unwrap_or_default();
+            return Err(self.speed_error(b, self.sdot[b] * l));
         }
-        if let Some((b, real)) = too_fast {
-            return Err(self.speed_error(b, real));
-        }
-        if frictional {
+        if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            for (b, (w, m)) in self.omega.iter_mut().zip(&self.mobility).enumerate() {
-                *w += (hi * m) * acc.torque[b];
-                if !w.is_finite() {
-                    return Err(MdError::NonFinite {
-                        step: self.step,
-                        bead: b as u32,
-                    });
-                }
+            if !kick_spins(hi, &mut self.omega, &self.mobility, &acc.torque) {
+                let b = self.omega.iter().position(|w| !w.is_finite());
+                return Err(MdError::NonFinite {
+                    step: self.step,
+                    bead: b.unwrap_or_default() as u32,
+                });
             }
         }
         Ok(kinetic)
@@ -365,7 +361,7 @@ impl Md {
 
     /// Rebuilds the list, carrying the histories over.
     fn rebuild_neighbors(&mut self) -> Result<(), MdError> {
-        self.store.stash(self.neighbors.pairs());
+        self.store.stash();
         self.relist()
     }
 
@@ -382,9 +378,7 @@ impl Md {
                 source,
             })?;
         let pairs = self.neighbors.pairs();
-        self.store.restore(pairs);
-        let per_chunk = pairs.len().div_ceil(self.acc.len());
-        self.acc.iter_mut().for_each(|a| a.relisted(per_chunk));
+        self.store.restore(pairs, self.acc.len());
         Ok(())
     }
 
@@ -399,11 +393,10 @@ impl Md {
             omega: &self.omega,
             dt,
         };
-        let pairs = self.neighbors.pairs();
         let (law, store, acc) = (&self.law, &mut self.store, &mut self.acc);
         match &self.pool {
-            None => evaluate_contacts(law, &view, pairs, store, acc),
-            Some(pool) => pool.install(|| evaluate_contacts(law, &view, pairs, store, acc)),
+            None => evaluate_contacts(law, &view, store, acc),
+            Some(pool) => pool.install(|| evaluate_contacts(law, &view, store, acc)),
         }
         let (first, rest) = self.acc.split_at_mut(1);
         let total = &mut first[0];
@@ -415,16 +408,15 @@ impl Md {
                 *t += *u;
             }
             total.virial += other.virial;
-            if other.deepest.2 > total.deepest.2 {
-                total.deepest = other.deepest;
-            }
+            total.deepest = total.deepest.max(other.deepest);
         }
         for ExternalForce { bead, force } in &self.params.external_forces {
             total.force[*bead as usize] += *force;
         }
         self.virial = total.virial;
-        let (i, j, overlap) = total.deepest;
+        let overlap = total.deepest;
         if overlap > self.params.max_overlap {
+            let (i, j) = self.store.deepest_pair();
             return Err(MdError::Overlap {
                 step: self.step,
                 i,
