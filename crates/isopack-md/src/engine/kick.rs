@@ -1,14 +1,18 @@
 //! The velocity kicks of velocity Verlet over all beads, written for the
-//! compiler to vectorise: eight beads per group with one partial kinetic sum
-//! per lane (a single running sum would chain every addition on the last),
-//! no early exit (a failed check is rare; the caller then looks for the
-//! bead). Compiled twice, portable and for AVX-512F, chosen at run time;
-//! the same IEEE operations either way, so the same bits.
+//! compiler to vectorise: the bead vectors are read as flat arrays of
+//! components, eight beads (24 components) per group, with one partial
+//! kinetic sum per component slot (a single running sum would chain every
+//! addition on the last), and no early exit (a failed check is rare; the
+//! caller then looks for the bead). Compiled twice, portable and for
+//! AVX-512F, chosen at run time; the same IEEE operations either way, so
+//! the same bits.
 
 use glam::DVec3;
 
 /// Beads per group.
 const GROUP: usize = 8;
+/// Components per group.
+const SLOTS: usize = 3 * GROUP;
 
 /// One half-kick of the translations, `ṡ += h m F / L` (m: the mobility, 0
 /// or 1).
@@ -33,6 +37,7 @@ pub(super) fn kick_velocities(
     mobility: &[f64],
     force: &[DVec3],
 ) -> (DVec3, bool) {
+    let (sdot, force) = (flat_mut(sdot), flat(force));
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the processor has AVX-512F, checked just above.
@@ -41,54 +46,81 @@ pub(super) fn kick_velocities(
     velocities(kick, sdot, mobility, force)
 }
 
+fn flat(v: &[DVec3]) -> &[f64] {
+    bytemuck::cast_slice(v)
+}
+
+fn flat_mut(v: &mut [DVec3]) -> &mut [f64] {
+    bytemuck::cast_slice_mut(v)
+}
+
+/// `v` repeated along the component slots of a group.
+fn per_slot(v: DVec3) -> [f64; SLOTS] {
+    std::array::from_fn(|q| v[q % 3])
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn velocities_avx512(
     kick: &VelocityKick,
-    sdot: &mut [DVec3],
+    sdot: &mut [f64],
     mobility: &[f64],
-    force: &[DVec3],
+    force: &[f64],
 ) -> (DVec3, bool) {
     velocities(kick, sdot, mobility, force)
 }
 
+/// [`kick_velocities`] on flat components.
 #[inline(always)]
 fn velocities(
     kick: &VelocityKick,
-    sdot: &mut [DVec3],
+    sdot: &mut [f64],
     mobility: &[f64],
-    force: &[DVec3],
+    force: &[f64],
 ) -> (DVec3, bool) {
-    let inv_l = 1.0 / kick.lengths;
-    let one = |v: &mut DVec3, m: f64, f: DVec3| {
-        *v += (kick.h * m) * f * inv_l;
-        let real = *v * kick.lengths;
-        let v2 = real * real;
-        (v2, v2.element_sum() <= kick.limit2)
+    let mut sums = Sums {
+        inv_l: per_slot(1.0 / kick.lengths),
+        l: per_slot(kick.lengths),
+        kinetic: [0.0; SLOTS],
+        within: true,
     };
-    let mut sums = [DVec3::ZERO; GROUP];
-    let mut within = true;
-    let mut v = sdot.chunks_exact_mut(GROUP);
+    let mut v = sdot.chunks_exact_mut(SLOTS);
     let mut m = mobility.chunks_exact(GROUP);
-    let mut f = force.chunks_exact(GROUP);
+    let mut f = force.chunks_exact(SLOTS);
     for ((v, m), f) in (&mut v).zip(&mut m).zip(&mut f) {
-        for q in 0..GROUP {
-            let (v2, ok) = one(&mut v[q], m[q], f[q]);
-            sums[q] += v2;
-            within &= ok;
+        sums.kick(kick, v, m, f);
+    }
+    sums.kick(kick, v.into_remainder(), m.remainder(), f.remainder());
+    let axis = |c: usize| (0..GROUP).fold(0.0, |total, b| total + sums.kinetic[3 * b + c]);
+    (DVec3::new(axis(0), axis(1), axis(2)), sums.within)
+}
+
+/// What the velocity kick carries from group to group.
+struct Sums {
+    /// 1/L and L along the component slots of a group.
+    inv_l: [f64; SLOTS],
+    l: [f64; SLOTS],
+    /// Σ (L ṡ)² per component slot.
+    kinetic: [f64; SLOTS],
+    within: bool,
+}
+
+impl Sums {
+    /// Kicks one group (or the last, shorter one): component slot q is
+    /// component q % 3 of bead q / 3.
+    #[inline(always)]
+    fn kick(&mut self, kick: &VelocityKick, v: &mut [f64], m: &[f64], f: &[f64]) {
+        let mut v2 = [0.0; SLOTS];
+        for q in 0..v.len() {
+            v[q] += ((kick.h * m[q / 3]) * f[q]) * self.inv_l[q];
+            let real = v[q] * self.l[q];
+            v2[q] = real * real;
+            self.kinetic[q] += v2[q];
+        }
+        for b in 0..m.len() {
+            self.within &= (v2[3 * b] + v2[3 * b + 1]) + v2[3 * b + 2] <= kick.limit2;
         }
     }
-    let rest = v
-        .into_remainder()
-        .iter_mut()
-        .zip(m.remainder())
-        .zip(f.remainder());
-    for (q, ((v, m), f)) in rest.enumerate() {
-        let (v2, ok) = one(v, *m, *f);
-        sums[q] += v2;
-        within &= ok;
-    }
-    (sums.iter().sum(), within)
 }
 
 /// Kicks `omega` by `hi m Γ` (`hi` = h/I); returns whether every spin is
@@ -98,6 +130,7 @@ fn velocities(
     reason = "calling the AVX-512 build needs the run-time check"
 )]
 pub(super) fn kick_spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
+    let (omega, torque) = (flat_mut(omega), flat(torque));
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the processor has AVX-512F, checked just above.
@@ -108,32 +141,30 @@ pub(super) fn kick_spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque:
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn spins_avx512(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
+fn spins_avx512(hi: f64, omega: &mut [f64], mobility: &[f64], torque: &[f64]) -> bool {
     spins(hi, omega, mobility, torque)
 }
 
+/// [`kick_spins`] on flat components.
 #[inline(always)]
-fn spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
-    let one = |w: &mut DVec3, m: f64, t: DVec3| {
-        *w += (hi * m) * t;
-        w.abs().cmplt(DVec3::INFINITY).all()
-    };
+fn spins(hi: f64, omega: &mut [f64], mobility: &[f64], torque: &[f64]) -> bool {
     let mut finite = true;
-    let mut w = omega.chunks_exact_mut(GROUP);
+    let mut w = omega.chunks_exact_mut(SLOTS);
     let mut m = mobility.chunks_exact(GROUP);
-    let mut t = torque.chunks_exact(GROUP);
+    let mut t = torque.chunks_exact(SLOTS);
     for ((w, m), t) in (&mut w).zip(&mut m).zip(&mut t) {
-        for q in 0..GROUP {
-            finite &= one(&mut w[q], m[q], t[q]);
-        }
+        finite &= spin_group(hi, w, m, t);
     }
-    let rest = w
-        .into_remainder()
-        .iter_mut()
-        .zip(m.remainder())
-        .zip(t.remainder());
-    for ((w, m), t) in rest {
-        finite &= one(w, *m, *t);
+    finite & spin_group(hi, w.into_remainder(), m.remainder(), t.remainder())
+}
+
+/// Kicks one group of spins; returns whether all are finite.
+#[inline(always)]
+fn spin_group(hi: f64, w: &mut [f64], m: &[f64], t: &[f64]) -> bool {
+    let mut finite = true;
+    for q in 0..w.len() {
+        w[q] += (hi * m[q / 3]) * t[q];
+        finite &= w[q].abs() < f64::INFINITY;
     }
     finite
 }
@@ -192,17 +223,15 @@ mod tests {
         let (mut a, m, f) = beads(37);
         let mut b = a.clone();
         let sums = (
-            velocities(&kick, &mut a, &m, &f),
+            velocities(&kick, flat_mut(&mut a), &m, flat(&f)),
             kick_velocities(&kick, &mut b, &m, &f),
         );
         assert_eq!(sums.0, sums.1);
         assert_eq!(a, b);
         let (mut wa, m, t) = beads(37);
         let mut wb = wa.clone();
-        assert_eq!(
-            spins(0.3, &mut wa, &m, &t),
-            kick_spins(0.3, &mut wb, &m, &t)
-        );
+        let portable = spins(0.3, flat_mut(&mut wa), &m, flat(&t));
+        assert_eq!(portable, kick_spins(0.3, &mut wb, &m, &t));
         assert_eq!(wa, wb);
     }
 
