@@ -266,26 +266,102 @@ impl VerletList {
 }
 
 /// The two largest `|L·(s_i − s⁰_i)|` (real units), largest first; NaN if any
-/// displacement is NaN.
+/// displacement is NaN. On processors with AVX-512F the same code compiled
+/// for it (run-time choice); the same result either way.
+#[allow(
+    unsafe_code,
+    reason = "calling the AVX-512 build needs the run-time check"
+)]
 fn two_largest_displacements(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
-    let (mut first, mut second) = (0.0f64, 0.0f64);
-    // Sum of squares: NaN iff some term is NaN (all terms are ≥ 0), which
-    // the comparisons below would silently skip.
-    let mut nan_witness = 0.0;
-    for (now, then) in s.iter().zip(reference) {
-        let d2 = (lengths * (*now - *then)).length_squared();
-        nan_witness += d2;
-        if d2 > second {
-            if d2 > first {
-                second = first;
-                first = d2;
-            } else {
-                second = d2;
-            }
-        }
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor has AVX-512F, checked just above.
+        return unsafe { two_largest_avx512(lengths, s, reference) };
     }
-    if nan_witness.is_nan() {
+    two_largest(lengths, s, reference)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn two_largest_avx512(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
+    two_largest(lengths, s, reference)
+}
+
+/// Beads per group of [`two_largest`]: one lane each.
+const GROUP: usize = 8;
+
+/// [`two_largest_displacements`], branch-free: each lane keeps the two
+/// largest squared displacements of its beads (`second ← max(second,
+/// min(first, d²))`, `first ← max(first, d²)`), and the lanes are merged at
+/// the end; a NaN is flagged on the side (`max` and `min` would drop it).
+#[inline(always)]
+fn two_largest(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
+    let mut lanes = TopTwo::default();
+    let mut now = s.chunks_exact(GROUP);
+    let mut then = reference.chunks_exact(GROUP);
+    for (now, then) in (&mut now).zip(&mut then) {
+        lanes.add(lengths, now, then);
+    }
+    lanes.add(lengths, now.remainder(), then.remainder());
+    if lanes.nan {
         return (f64::NAN, f64::NAN);
     }
-    (first.sqrt(), second.sqrt())
+    let (mut largest, mut next) = (0.0f64, 0.0f64);
+    for d2 in lanes.first.into_iter().chain(lanes.second) {
+        next = next.max(largest.min(d2));
+        largest = largest.max(d2);
+    }
+    (largest.sqrt(), next.sqrt())
+}
+
+/// Per lane, the two largest squared displacements seen, and whether one
+/// was NaN.
+#[derive(Default)]
+struct TopTwo {
+    first: [f64; GROUP],
+    second: [f64; GROUP],
+    nan: bool,
+}
+
+impl TopTwo {
+    /// Bead l of a group (or of the last, shorter one) goes to lane l.
+    #[inline(always)]
+    fn add(&mut self, lengths: DVec3, now: &[DVec3], then: &[DVec3]) {
+        for (l, (now, then)) in now.iter().zip(then).enumerate() {
+            let d2 = (lengths * (*now - *then)).length_squared();
+            self.nan |= d2.is_nan();
+            self.second[l] = self.second[l].max(self.first[l].min(d2));
+            self.first[l] = self.first[l].max(d2);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Against a sort, for lengths around a multiple of the group (the
+    /// remainder path), with ties; the build chosen at run time and the
+    /// portable one agree; a NaN makes both NaN.
+    #[test]
+    fn two_largest_displacements_match_a_sort() {
+        let lengths = DVec3::new(3.0, 4.0, 5.0);
+        for n in [1, 2, 7, 8, 9, 23, 64] {
+            let reference: Vec<DVec3> = (0..n).map(|b| DVec3::splat(b as f64 * 0.01)).collect();
+            let s: Vec<DVec3> = (reference.iter().enumerate())
+                .map(|(b, r)| *r + DVec3::new(((b * 7) % 5) as f64, 0.5, -((b % 3) as f64)) * 1e-3)
+                .collect();
+            let mut d: Vec<f64> = (s.iter().zip(&reference))
+                .map(|(now, then)| (lengths * (*now - *then)).length())
+                .collect();
+            d.sort_by(|a, b| b.total_cmp(a));
+            let expected = (d[0], d.get(1).copied().unwrap_or(0.0));
+            assert_eq!(two_largest(lengths, &s, &reference), expected, "n = {n}");
+            assert_eq!(two_largest_displacements(lengths, &s, &reference), expected);
+        }
+        let mut s = vec![DVec3::ZERO; 11];
+        s[9].y = f64::NAN;
+        let (a, b) = two_largest_displacements(lengths, &s, &[DVec3::ZERO; 11]);
+        assert!(a.is_nan() && b.is_nan());
+    }
 }
