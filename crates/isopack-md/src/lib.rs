@@ -29,17 +29,25 @@
 //! eq. 24 elastic) is conserved up to O(dt²) fluctuations without drift, and
 //! momentum to round-off (pair forces are applied as exact opposites).
 //!
-//! The contact loop finds the touching pairs of the Verlet list, then
-//! evaluates them 16 at a time with `HertzMindlin::update_lanes`. On
-//! processors with AVX-512F (detected at run time) that loop is recompiled
-//! with AVX-512 enabled, the only `unsafe` in the crate; the portable and the
-//! AVX-512 builds give the same bits (a test checks it).
+//! The contact loop: each pair of the Verlet list that touches gets a
+//! contact slot, which it keeps until the next list build (touching or not:
+//! a separated pair evaluates as apart and the law leaves it a fresh
+//! history); histories sit in blocks of 16 slots that
+//! `HertzMindlin::update_lanes` updates in place. Each step, a geometry pass
+//! watches the pairs without a slot for new contacts, and the slots go
+//! through the law 16 at a time. On processors with AVX-512F (detected at
+//! run time) the loop and the kicks are recompiled with AVX-512, and the
+//! loads through bead indices are explicit gathers; the portable and the
+//! AVX-512 builds give the same bits (tests check it). This is the crate's
+//! only `unsafe`.
 //!
-//! Tangential histories live in flat arrays parallel to the Verlet list and
-//! are carried over rebuilds in linear time; a history is dropped only when
-//! its pair separates. Frozen beads keep their fractional coordinates;
+//! Histories are carried over list rebuilds in linear time (both lists are
+//! sorted by (i, j)); a history is forgotten when its pair separates, or
+//! leaves the list. Frozen beads keep their fractional coordinates;
 //! constant external forces can act on chosen beads (treatment II of
-//! rattlers, Sec. III E 1).
+//! rattlers, Sec. III E 1). [`in_spatial_order`] relabels a packing's beads
+//! so that neighbours have near indices, which the contact loop's memory
+//! accesses reward (about 5 %).
 //!
 //! What it does not: no contact law (isopack-contact), no neighbour search
 //! (isopack-neighbors), no rattler analysis, no file access, no printing.
