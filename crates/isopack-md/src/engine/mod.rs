@@ -2,6 +2,8 @@
 
 mod kick;
 mod observables;
+
+use observables::SpinFreedom;
 mod setup;
 
 use std::sync::Arc;
@@ -59,8 +61,9 @@ pub struct Md {
     /// Diagnostics scratch: elastic net force and moment per bead.
     scratch_force: Vec<DVec3>,
     scratch_torque: Vec<DVec3>,
-    /// Diagnostics scratch: does the bead touch anything.
-    scratch_touching: Vec<bool>,
+    /// Diagnostics scratch: which part of each bead's spin its contacts
+    /// resist.
+    scratch_spin: Vec<SpinFreedom>,
 }
 
 impl Md {
@@ -128,7 +131,7 @@ impl Md {
             time: 0.0,
             scratch_force: vec![DVec3::ZERO; n],
             scratch_torque: vec![DVec3::ZERO; n],
-            scratch_touching: vec![false; n],
+            scratch_spin: vec![SpinFreedom::Free; n],
         };
         md.store.stash_records(&contacts, 1.0);
         md.relist()?;

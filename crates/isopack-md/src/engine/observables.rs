@@ -99,19 +99,20 @@ impl Md {
     }
 
     /// Kinetic energy the equilibrium criterion bounds: translation of every
-    /// bead, rotation of the beads that touch another. A rattler with no
-    /// contact spins forever (nothing in the model damps a free rotation:
-    /// no rolling resistance, no tangential viscosity) and its spin acts on
-    /// nothing, so it is left out; otherwise the paper's 1e-8 criterion
-    /// could never be met by a frictional packing whose rattlers left their
-    /// last contact spinning. Uses the touching flags of the last
-    /// `unbalanced_loads` call.
+    /// bead, and the part of each spin that its contacts can act on. Nothing
+    /// in the model resists a rotation that moves no contact point (no
+    /// rolling or pivoting resistance, no tangential viscosity): the spin of
+    /// a bead without contacts, and for a bead whose contact normals are all
+    /// parallel (one contact, or two opposite) the spin about that line,
+    /// persist forever and act on nothing. They are left out; otherwise the
+    /// paper's 1e-8 criterion could never be met by a frictional packing
+    /// whose rattlers keep such a spin from the compression. Uses the spin
+    /// freedoms of the last `unbalanced_loads` call.
     fn equilibrium_kinetic_energy(&self) -> f64 {
         let l = self.cell.lengths();
         let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
-        let rotation: f64 = (self.omega.iter().zip(&self.scratch_touching))
-            .filter(|(_, &touching)| touching)
-            .map(|(w, _)| w.length_squared())
+        let rotation: f64 = (self.omega.iter().zip(&self.scratch_spin))
+            .map(|(w, freedom)| freedom.held_spin_squared(*w))
             .sum();
         0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
     }
@@ -156,7 +157,7 @@ impl Md {
     fn unbalanced_loads(&mut self) -> (f64, f64) {
         self.scratch_force.fill(DVec3::ZERO);
         self.scratch_torque.fill(DVec3::ZERO);
-        self.scratch_touching.fill(false);
+        self.scratch_spin.fill(SpinFreedom::Free);
         for ExternalForce { bead, force } in &self.params.external_forces {
             self.scratch_force[*bead as usize] += *force;
         }
@@ -169,8 +170,8 @@ impl Md {
             self.scratch_force[i] -= on_j;
             self.scratch_torque[i] += torque;
             self.scratch_torque[j] += torque;
-            self.scratch_touching[i] = true;
-            self.scratch_touching[j] = true;
+            self.scratch_spin[i].touch(h.normal);
+            self.scratch_spin[j].touch(h.normal);
         }
         let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
         let max_force = (self.scratch_force.iter().zip(&self.mobility))
@@ -190,4 +191,38 @@ impl Md {
 
 fn trace(m: &DMat3) -> f64 {
     m.x_axis.x + m.y_axis.y + m.z_axis.z
+}
+
+/// Which part of a bead's spin its contacts can act on (a contact's torque
+/// is perpendicular to its normal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum SpinFreedom {
+    /// No contact: nothing acts on the spin.
+    Free,
+    /// All contact normals parallel to this unit vector: the spin about it
+    /// is free.
+    Axis(DVec3),
+    /// Contacts in at least two directions: every spin is resisted.
+    Held,
+}
+
+impl SpinFreedom {
+    /// Adds a contact of unit normal `n`.
+    fn touch(&mut self, n: DVec3) {
+        *self = match *self {
+            SpinFreedom::Free => SpinFreedom::Axis(n),
+            // Parallel to within 1e-6 rad.
+            SpinFreedom::Axis(a) if a.cross(n).length_squared() < 1e-12 => SpinFreedom::Axis(a),
+            _ => SpinFreedom::Held,
+        }
+    }
+
+    /// |ω|² without its free part.
+    fn held_spin_squared(&self, w: DVec3) -> f64 {
+        match *self {
+            SpinFreedom::Free => 0.0,
+            SpinFreedom::Axis(a) => (w - w.dot(a) * a).length_squared(),
+            SpinFreedom::Held => w.length_squared(),
+        }
+    }
 }

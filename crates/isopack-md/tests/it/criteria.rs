@@ -42,6 +42,29 @@ fn a_free_rattlers_spin_does_not_count_against_equilibrium() {
 }
 
 #[test]
+fn a_spin_about_the_only_contacts_normal_does_not_count() {
+    // Beads 0 and 1 touch along x. A spin of bead 0 about x moves no
+    // contact point: nothing damps it, and the criterion leaves it out;
+    // about y it is counted. A third bead touching bead 0 along y holds
+    // every spin of bead 0.
+    let observed = |omega: DVec3, third_along_y: bool| {
+        let mut packing = spinning_trio();
+        packing.beads.omega = vec![omega, DVec3::ZERO, DVec3::ZERO];
+        if third_along_y {
+            packing.beads.s[2] = packing.beads.s[0] + DVec3::new(0.0, (1.0 - 1e-4) / 6.0, 0.0);
+        }
+        let mut params = MdParams::new(packing.material);
+        params.cell = CellControl::Fixed;
+        let mut md = Md::new(packing, params).unwrap();
+        md.observe().state.kinetic_energy_per_bead
+    };
+    let spin = 0.5 * 0.1 * 0.01f64.powi(2) / 3.0;
+    assert_eq!(observed(DVec3::new(0.01, 0.0, 0.0), false), 0.0);
+    assert!((observed(DVec3::new(0.0, 0.01, 0.0), false) - spin).abs() < 1e-15);
+    assert!((observed(DVec3::new(0.01, 0.0, 0.0), true) - spin).abs() < 1e-15);
+}
+
+#[test]
 fn the_paper_criteria_are_met_only_when_all_four_hold() {
     let criteria = Equilibrium::paper();
     let mut md = Md::new(
