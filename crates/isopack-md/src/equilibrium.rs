@@ -24,11 +24,27 @@ pub struct Equilibrium {
     /// Interval between two checks, in τ; every check is also an
     /// [`Observation`].
     pub check_interval: f64,
+    /// The paper's remedy for motion nothing damps (Sec. III B 2: "on
+    /// setting all velocities to zero, it is observed that the sample does
+    /// not regain kinetic energy"): when the force, moment and stress
+    /// criteria hold and the kinetic energy has not halved over this many
+    /// τ, every velocity is set to zero (a quench, counted in
+    /// [`RunReport::quenches`]) and the run goes on. The model has no
+    /// tangential viscosity, so a spin about a nearly straight force chain,
+    /// for one, is held by a tangential spring that only stores energy.
+    /// Infinite: never.
+    #[serde(default = "no_quench")]
+    pub stall_window: f64,
+}
+
+fn no_quench() -> f64 {
+    f64::INFINITY
 }
 
 impl Equilibrium {
     /// The paper's criteria: forces and moments below 1e-4, stresses within
-    /// 1e-4 relative, kinetic energy per bead below 1e-8; checked every τ/2.
+    /// 1e-4 relative, kinetic energy per bead below 1e-8; checked every τ/2;
+    /// a stalled kinetic energy is quenched after 25 τ.
     pub fn paper() -> Self {
         Equilibrium {
             max_force: 1e-4,
@@ -36,15 +52,20 @@ impl Equilibrium {
             stress_tolerance: 1e-4,
             max_kinetic_energy_per_bead: 1e-8,
             check_interval: 0.5,
+            stall_window: 25.0,
         }
     }
 
     /// True when `state` satisfies every criterion.
     pub fn is_met(&self, state: &EquilibriumState) -> bool {
+        self.is_balanced(state) && state.kinetic_energy_per_bead < self.max_kinetic_energy_per_bead
+    }
+
+    /// True when the force, moment and stress criteria hold.
+    pub fn is_balanced(&self, state: &EquilibriumState) -> bool {
         state.max_force < self.max_force
             && state.max_moment < self.max_moment
             && state.stress_error < self.stress_tolerance
-            && state.kinetic_energy_per_bead < self.max_kinetic_energy_per_bead
     }
 }
 
@@ -107,4 +128,8 @@ pub struct RunReport {
     /// Coordination number z = 2 N_c / n over all beads (force-carrying
     /// contacts).
     pub coordination: f64,
+    /// Times the velocities were set to zero (see
+    /// [`Equilibrium::stall_window`]).
+    #[serde(default)]
+    pub quenches: u32,
 }

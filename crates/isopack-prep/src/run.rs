@@ -66,6 +66,10 @@ pub enum StepOutcome {
         stress_error: f64,
         /// Kinetic energy per bead at the end, in Pa³.
         kinetic_energy_per_bead: f64,
+        /// Times the velocities were set to zero because the kinetic energy
+        /// had stalled with the forces balanced (`Equilibrium::stall_window`).
+        #[serde(default)]
+        quenches: u32,
     },
 }
 
@@ -297,6 +301,7 @@ fn compress(
         max_force: state.max_force,
         stress_error: state.stress_error,
         kinetic_energy_per_bead: state.kinetic_energy_per_bead,
+        quenches: report.quenches,
     };
     Ok((md.packing(), outcome))
 }

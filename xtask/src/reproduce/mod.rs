@@ -197,12 +197,13 @@ fn sample_lines(samples: &[Sample]) -> String {
                 max_force,
                 stress_error,
                 kinetic_energy_per_bead,
+                quenches,
             } = r.outcome
             {
-                let verdict = if equilibrium {
-                    "equilibrium"
-                } else {
-                    "TIME LIMIT (not equilibrated)"
+                let verdict = match (equilibrium, quenches) {
+                    (true, 0) => "equilibrium".to_string(),
+                    (true, q) => format!("equilibrium ({q} quench)"),
+                    (false, _) => "TIME LIMIT (not equilibrated)".to_string(),
                 };
                 let r = &s.rigidity;
                 let rigid = match (r.rigid, r.failing_bead) {

@@ -23,6 +23,36 @@ use isopack_neighbors::VerletList;
 use kick::{kick_spins, kick_velocities, VelocityKick};
 use setup::{bead_index, check_packing, mobility, thread_pool};
 
+/// Watches a run for kinetic energy that the dynamics no longer removes
+/// ([`Equilibrium::stall_window`]).
+#[derive(Debug, Default)]
+struct Stall {
+    /// Time and kinetic energy per bead when the current window opened;
+    /// none while the forces are not balanced.
+    since: Option<(f64, f64)>,
+    quenches: u32,
+}
+
+impl Stall {
+    /// Whether to quench now, given this check's observation; a quench
+    /// opens a new window.
+    fn is_stalled(&mut self, criteria: &Equilibrium, obs: &Observation) -> bool {
+        let energy = obs.state.kinetic_energy_per_bead;
+        if !criteria.is_balanced(&obs.state) {
+            self.since = None;
+            return false;
+        }
+        let (t0, e0) = *self.since.get_or_insert((obs.time, energy));
+        if obs.time - t0 < criteria.stall_window {
+            return false;
+        }
+        let stalled = energy > 0.5 * e0;
+        self.since = Some((obs.time, if stalled { 0.0 } else { energy }));
+        self.quenches += u32::from(stalled);
+        stalled
+    }
+}
+
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
 /// (2/5) m (a/2)² = m a²/10.
 const MOMENT_OF_INERTIA: f64 = 0.1;
@@ -168,6 +198,15 @@ impl Md {
         observer: &mut dyn FnMut(&Observation),
     ) -> Result<RunReport, MdError> {
         ParamError::positive("check_interval", criteria.check_interval)?;
+        let positive = criteria.stall_window > 0.0;
+        if !positive {
+            return Err(ParamError {
+                field: "stall_window",
+                value: criteria.stall_window,
+                reason: "must be > 0 (infinity never quenches)",
+            }
+            .into());
+        }
         if max_time.is_nan() || max_time < 0.0 {
             return Err(ParamError {
                 field: "max_time",
@@ -178,6 +217,7 @@ impl Md {
         }
         let start = (self.step, self.time);
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
+        let mut stall = Stall::default();
         loop {
             let obs = self.observe();
             observer(&obs);
@@ -196,7 +236,11 @@ impl Md {
                     steps: self.step - start.0,
                     last: obs,
                     coordination: 2.0 * obs.contacts as f64 / self.n() as f64,
+                    quenches: stall.quenches,
                 });
+            }
+            if stall.is_stalled(criteria, &obs) {
+                self.zero_velocities();
             }
             let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
             for _ in 0..steps_per_check.min(remaining.max(1)) {

@@ -1,7 +1,7 @@
 //! What the equilibrium criteria measure.
 
 use isopack_core::{Beads, Cell, DVec3, Friction, Packing};
-use isopack_md::{CellControl, Equilibrium, Md, MdParams};
+use isopack_md::{CellControl, Equilibrium, Md, MdParams, RunOutcome};
 
 use crate::common::glass;
 
@@ -94,4 +94,49 @@ fn the_paper_criteria_are_met_only_when_all_four_hold() {
         }
         assert!(!criteria.is_met(&one_off), "criterion {field} ignored");
     }
+}
+
+/// Two beads gliding side by side through a periodic cell, never meeting:
+/// nothing damps them, every
+/// force criterion holds, so the run quenches once after the stall window
+/// and is then in equilibrium; without quenches it runs into the time limit.
+#[test]
+fn undamped_motion_is_quenched_after_the_stall_window() {
+    let lone = || {
+        let mut beads = Beads::at_rest(vec![DVec3::splat(0.5), DVec3::new(0.5, 0.0, 0.0)]);
+        beads.vel = vec![DVec3::new(0.01, 0.0, 0.0); 2];
+        let packing = Packing {
+            cell: Cell::cubic(4.0).unwrap(),
+            diameter: 1.0,
+            beads,
+            contacts: Vec::new(),
+            material: glass(Friction::Coulomb(0.3), 0.98),
+        };
+        let mut params = MdParams::new(packing.material);
+        params.cell = CellControl::Fixed;
+        Md::new(packing, params).unwrap()
+    };
+    let criteria = Equilibrium {
+        stall_window: 5.0,
+        ..Equilibrium::paper()
+    };
+    let report = lone().run(&criteria, 100.0, &mut |_| {}).unwrap();
+    assert_eq!(report.outcome, RunOutcome::Equilibrium);
+    assert_eq!(report.quenches, 1);
+    assert!((5.0..6.5).contains(&report.duration), "{}", report.duration);
+    let never = Equilibrium {
+        stall_window: f64::INFINITY,
+        ..criteria
+    };
+    let report = lone().run(&never, 20.0, &mut |_| {}).unwrap();
+    assert_eq!(
+        (report.outcome, report.quenches),
+        (RunOutcome::TimeLimit, 0)
+    );
+    let bad = Equilibrium {
+        stall_window: 0.0,
+        ..criteria
+    };
+    let err = lone().run(&bad, 1.0, &mut |_| {}).unwrap_err();
+    assert!(err.to_string().contains("stall_window"), "{err}");
 }

@@ -45,6 +45,8 @@ fn fcc_crystal_settles_to_the_closed_form_spacing() {
         stress_tolerance: 1e-10,
         max_kinetic_energy_per_bead: 1e-16,
         check_interval: 1.0,
+        // The closed form is reached by damping alone.
+        stall_window: f64::INFINITY,
     };
     let report = md.run(&criteria, 400.0, &mut |_| {}).unwrap();
     assert_eq!(report.outcome, RunOutcome::Equilibrium, "{report:?}");
