@@ -18,8 +18,9 @@ pub struct Equilibrium {
     /// only), with σ^el the elastic contact part of eq. 8.
     pub stress_tolerance: f64,
     /// Largest accepted kinetic energy per bead (translation relative to the
-    /// affine motion, plus the rotation of beads that touch another: a free
-    /// rattler's spin is undamped and acts on nothing), in Pa³.
+    /// affine motion, plus the part of each spin that the bead's contacts
+    /// can act on: a contact-free rattler's spin, or a spin about the line
+    /// of a bead's only contact, is undamped and acts on nothing), in Pa³.
     pub max_kinetic_energy_per_bead: f64,
     /// Interval between two checks, in τ; every check is also an
     /// [`Observation`].
