@@ -27,9 +27,9 @@ pub struct Equilibrium {
     pub check_interval: f64,
     /// The paper's remedy for motion nothing damps (Sec. III B 2: "on
     /// setting all velocities to zero, it is observed that the sample does
-    /// not regain kinetic energy"): when the force, moment and stress
-    /// criteria hold and the kinetic energy has not halved over this many
-    /// τ, every velocity is set to zero (a quench, counted in
+    /// not regain kinetic energy"): when the kinetic energy has not halved
+    /// over this many τ and the force, moment and stress criteria hold at a
+    /// check, every velocity is set to zero (a quench, counted in
     /// [`RunReport::quenches`]) and the run goes on. The model has no
     /// tangential viscosity, so a spin about a nearly straight force chain,
     /// for one, is held by a tangential spring that only stores energy.

@@ -27,29 +27,33 @@ use setup::{bead_index, check_packing, mobility, thread_pool};
 /// ([`Equilibrium::stall_window`]).
 #[derive(Debug, Default)]
 struct Stall {
-    /// Time and kinetic energy per bead when the current window opened;
-    /// none while the forces are not balanced.
+    /// Time and kinetic energy per bead when the current window opened.
     since: Option<(f64, f64)>,
     quenches: u32,
 }
 
 impl Stall {
-    /// Whether to quench now, given this check's observation; a quench
-    /// opens a new window.
+    /// Whether to quench now: the window is over, the kinetic energy has
+    /// not halved in it, and the forces are balanced at this check (they
+    /// need not have been all along: the undamped motion itself can stir
+    /// them). A window whose energy halved, or a quench, opens a new one.
     fn is_stalled(&mut self, criteria: &Equilibrium, obs: &Observation) -> bool {
         let energy = obs.state.kinetic_energy_per_bead;
-        if !criteria.is_balanced(&obs.state) {
-            self.since = None;
-            return false;
-        }
         let (t0, e0) = *self.since.get_or_insert((obs.time, energy));
         if obs.time - t0 < criteria.stall_window {
             return false;
         }
-        let stalled = energy > 0.5 * e0;
-        self.since = Some((obs.time, if stalled { 0.0 } else { energy }));
-        self.quenches += u32::from(stalled);
-        stalled
+        let halved = energy <= 0.5 * e0;
+        if halved {
+            self.since = Some((obs.time, energy));
+            return false;
+        }
+        if !criteria.is_balanced(&obs.state) {
+            return false;
+        }
+        self.since = Some((obs.time, 0.0));
+        self.quenches += 1;
+        true
     }
 }
 
@@ -486,5 +490,68 @@ impl Md {
         self.dynamics.map_or(DVec3::ZERO, |d| {
             d.acceleration(self.cell.lengths(), kinetic + self.virial)
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::EquilibriumState;
+
+    fn check(time: f64, max_force: f64, energy: f64) -> Observation {
+        Observation {
+            step: 0,
+            time,
+            solid_fraction: 0.6,
+            lengths: DVec3::ONE,
+            pressure_elastic: 1.0,
+            pressure_kinetic: 0.0,
+            contacts: 0,
+            inertia_number: 0.0,
+            state: EquilibriumState {
+                max_force,
+                max_moment: 0.0,
+                stress_error: 0.0,
+                kinetic_energy_per_bead: energy,
+            },
+        }
+    }
+
+    /// A kinetic energy that stays put is quenched at the first balanced
+    /// check after the window, even if some checks in between were not
+    /// balanced; one that halves within each window never is.
+    #[test]
+    fn only_a_stalled_energy_is_quenched() {
+        let criteria = Equilibrium {
+            stall_window: 10.0,
+            ..Equilibrium::paper()
+        };
+        let mut stall = Stall::default();
+        let quenched: Vec<f64> = (0..40)
+            .map(f64::from)
+            .filter(|&t| {
+                let force = if (t as u32).is_multiple_of(3) {
+                    1e-3
+                } else {
+                    1e-5
+                };
+                stall.is_stalled(&criteria, &check(t, force, 2e-7))
+            })
+            .collect();
+        // Checks at multiples of 3 are unbalanced. The window from 0 ends
+        // at 10 (balanced); after a quench, any energy counts as stalled:
+        // the next windows end at 20 (balanced) and at 30 (unbalanced, so
+        // the quench waits for 31).
+        assert_eq!(quenched, [10.0, 20.0, 31.0]);
+        assert_eq!(stall.quenches, 3);
+        let mut decaying = Stall::default();
+        for k in 0..100 {
+            let t = f64::from(k);
+            let energy = 1e-6 * (-t / 5.0).exp();
+            assert!(
+                !decaying.is_stalled(&criteria, &check(t, 1e-5, energy)),
+                "t = {t}"
+            );
+        }
     }
 }
