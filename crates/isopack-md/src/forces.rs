@@ -1,6 +1,7 @@
-//! The contact loop: one pass over the Verlet pairs evaluates every contact
-//! with [`HertzMindlin::update`] and accumulates bead forces, torques and the
-//! contact virial of eqs. 7–8.
+//! The contact loop: the pairs without a slot are watched for new contacts,
+//! then every contact slot goes through [`HertzMindlin::update_lanes`], 16
+//! at a time, and the loop accumulates bead forces, torques and the contact
+//! virial of eqs. 7–8.
 
 use glam::DVec3;
 use isopack_contact::{
