@@ -26,7 +26,7 @@ use table::{Column, RunInfo, StateResult};
 pub struct ReproduceArgs {
     /// Beads per sample (n = 4k³). The default fits a 2-core machine in
     /// about ten minutes.
-    #[arg(long, default_value_t = 1372)]
+    #[arg(long, default_value_t = 4000)]
     n: usize,
     /// Samples per state.
     #[arg(long, default_value_t = 2)]
