@@ -60,7 +60,7 @@ impl PairColumns {
         }
     }
 
-    fn image_of(&self, k: usize) -> [i8; 3] {
+    pub fn image_of(&self, k: usize) -> [i8; 3] {
         [self.image[0][k], self.image[1][k], self.image[2][k]]
     }
 

@@ -7,6 +7,7 @@ use glam::DVec3;
 use isopack_contact::{
     lane, set_lane, ForceLanes, HertzMindlin, HistoryLanes, KinematicsLanes, LANES,
 };
+use isopack_neighbors::NeighborPair;
 use rayon::prelude::*;
 
 use crate::contacts::{load_lanes, ContactStore, Contacts, PairColumns};
@@ -223,16 +224,18 @@ fn find<const AVX512: bool>(view: &BeadView<'_>, contacts: &mut Contacts) -> usi
     find_from(view, contacts, 0, 0)
 }
 
-/// Separation r_ij = L (s_j − s_i + image) of pair `k` of `pairs`, in a.
+/// Separation r_ij = L (s_j − s_i + image) of pair `k` of `pairs`, in a,
+/// in the order of the list build's own arithmetic
+/// ([`NeighborPair::image_shift`]).
 #[inline(always)]
 fn separation(view: &BeadView<'_>, pairs: &PairColumns, k: usize) -> DVec3 {
-    let (i, j) = (pairs.i[k] as usize, pairs.j[k] as usize);
-    let image = DVec3::new(
-        f64::from(pairs.image[0][k]),
-        f64::from(pairs.image[1][k]),
-        f64::from(pairs.image[2][k]),
-    );
-    view.lengths * (view.s[j] - view.s[i] + image)
+    pair_separation(view, pairs.i[k], pairs.j[k], pairs.image_of(k))
+}
+
+#[inline(always)]
+fn pair_separation(view: &BeadView<'_>, i: u32, j: u32, image: [i8; 3]) -> DVec3 {
+    let shift = NeighborPair { i, j, image }.image_shift();
+    view.lengths * (view.s[j as usize] - view.s[i as usize] + shift)
 }
 
 /// Whether a separation is a contact. A NaN separation counts as touching,
@@ -321,17 +324,10 @@ impl Batch {
     #[inline(always)]
     fn load<const FRICTION: bool>(&mut self, view: &BeadView<'_>) {
         for l in 0..LANES {
+            let image = [self.image[0][l], self.image[1][l], self.image[2][l]];
+            let r = pair_separation(view, self.i[l], self.j[l], image);
+            set_lane(&mut self.r, l, r);
             let (i, j) = (self.i[l] as usize, self.j[l] as usize);
-            let image = DVec3::new(
-                f64::from(self.image[0][l]),
-                f64::from(self.image[1][l]),
-                f64::from(self.image[2][l]),
-            );
-            set_lane(
-                &mut self.r,
-                l,
-                view.lengths * (view.s[j] - view.s[i] + image),
-            );
             let velocity = view.lengths * (view.sdot[i] - view.sdot[j]);
             set_lane(&mut self.bead_velocity, l, velocity);
             if FRICTION {
