@@ -262,7 +262,7 @@ fn store_lanes(column: &mut [f64], start: usize, lanes: &[f64; LANES], len: usiz
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ContactStore {
     pub chunks: Vec<Contacts>,
-    /// Histories of touching pairs, sorted by (i, j), kept across a rebuild.
+    /// Histories of touching pairs, kept across a rebuild.
     carry: Vec<(u32, u32, ContactHistory)>,
 }
 
@@ -301,7 +301,7 @@ impl ContactStore {
     }
 
     /// Keeps the histories given by contact records (a packing being
-    /// resumed); `records` must be sorted by (i, j).
+    /// resumed), in any order.
     pub fn stash_records(&mut self, records: &[ContactRecord], diameter: f64) {
         self.carry.clear();
         for r in records {
@@ -317,22 +317,27 @@ impl ContactStore {
         }
     }
 
-    /// Lays the stashed histories onto the new list `pairs`, cut into
-    /// `chunks` chunks, in linear time (both are sorted by (i, j)). Stashed
-    /// pairs absent from the new list are dropped.
-    pub fn restore(&mut self, pairs: &[NeighborPair], chunks: usize) {
+    /// Lays the stashed histories onto the new list `pairs` (CSR rows by
+    /// `i` starting at `rows`, in no order within a row), cut into `chunks`
+    /// chunks. Each stashed contact (i, j) is looked up in row i, a few
+    /// pairs (the neighbours of one bead within the list's range): time
+    /// linear in the number of contacts. Stashed pairs absent from the new
+    /// list are dropped.
+    pub fn restore(&mut self, pairs: &[NeighborPair], rows: &[u32], chunks: usize) {
         let chunk_len = pairs.len().div_ceil(chunks).max(1);
         self.chunks.resize_with(chunks, Contacts::default);
         for (c, contacts) in self.chunks.iter_mut().enumerate() {
             let first = (c * chunk_len).min(pairs.len());
             contacts.relisted(&pairs[first..(first + chunk_len).min(pairs.len())]);
         }
-        let mut k = 0;
         for (i, j, history) in &self.carry {
-            while k < pairs.len() && (pairs[k].i, pairs[k].j) < (*i, *j) {
-                k += 1;
-            }
-            if k < pairs.len() && (pairs[k].i, pairs[k].j) == (*i, *j) {
+            let i = *i as usize;
+            let Some(&[start, end]) = rows.get(i..i + 2) else {
+                continue;
+            };
+            let row = &pairs[start as usize..end as usize];
+            if let Some(offset) = row.iter().position(|p| p.j == *j) {
+                let k = start as usize + offset;
                 self.chunks[k / chunk_len].open(k % chunk_len, history);
             }
         }
@@ -351,6 +356,13 @@ mod tests {
             j,
             image: [0; 3],
         }
+    }
+
+    /// CSR row starts of `pairs` (grouped by `i`) for beads `0..n`.
+    fn rows(pairs: &[NeighborPair], n: usize) -> Vec<u32> {
+        (0..=n)
+            .map(|i| pairs.iter().filter(|p| (p.i as usize) < i).count() as u32)
+            .collect()
     }
 
     fn touching(t: f64) -> ContactHistory {
@@ -379,7 +391,7 @@ mod tests {
         let old = [pair(0, 1), pair(0, 5), pair(2, 3), pair(4, 7)];
         let mut store = ContactStore::default();
         store.stash_records(&[], 1.0);
-        store.restore(&old, 2);
+        store.restore(&old, &rows(&old, 8), 2);
         // Slots opened out of list order, as contacts form.
         store.chunks[1].open(1, &touching(3.0));
         store.chunks[0].open(1, &touching(1.0));
@@ -387,12 +399,13 @@ mod tests {
         store.chunks[0].open(0, &NO_CONTACT);
         assert_eq!(tangentials(&store), [(0, 5, 1.0), (2, 3, 2.0), (4, 7, 3.0)]);
         store.stash();
-        // (2, 3) left the list; (0, 5) and (4, 7) moved; new pairs appeared.
-        let new = [pair(0, 2), pair(0, 5), pair(1, 9), pair(4, 7), pair(6, 8)];
-        store.restore(&new, 1);
+        // (2, 3) left the list; (0, 5) and (4, 7) moved; new pairs appeared;
+        // row 0 is not sorted by j.
+        let new = [pair(0, 5), pair(0, 2), pair(1, 9), pair(4, 7), pair(6, 8)];
+        store.restore(&new, &rows(&new, 10), 1);
         assert_eq!(tangentials(&store), [(0, 5, 1.0), (4, 7, 3.0)]);
         let none = u32::MAX;
-        assert_eq!(store.chunks[0].slot, [none, 0, none, 1, none]);
+        assert_eq!(store.chunks[0].slot, [0, none, none, 1, none]);
         assert_eq!(store.chunks[0].slots.j, [5, 7]);
     }
 
@@ -410,7 +423,7 @@ mod tests {
             }],
             1.0,
         );
-        store.restore(&pairs, 1);
+        store.restore(&pairs, &rows(&pairs, 5), 1);
         let contacts = &mut store.chunks[0];
         assert_eq!(contacts.slot, [u32::MAX, 0, u32::MAX, u32::MAX]);
         assert_eq!(contacts.candidates.j, [1, 2, 4]);
@@ -427,7 +440,7 @@ mod tests {
     fn a_separated_slot_is_not_touching() {
         let pairs = [pair(0, 1), pair(0, 2)];
         let mut store = ContactStore::default();
-        store.restore(&pairs, 1);
+        store.restore(&pairs, &rows(&pairs, 3), 1);
         let contacts = &mut store.chunks[0];
         contacts.open(1, &touching(1.0));
         contacts.open(0, &touching(2.0));

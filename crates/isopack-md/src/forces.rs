@@ -441,7 +441,7 @@ mod tests {
         let mut list = VerletList::new(1.0, 0.1).expect("list");
         list.build(&cell, &s).expect("build");
         let mut store = ContactStore::default();
-        store.restore(list.pairs(), 1);
+        store.restore(list.pairs(), list.row_offsets(), 1);
         let mut acc = Accumulator::default();
         let mut out = Vec::new();
         for step in 0..3 {

@@ -41,8 +41,8 @@
 //! AVX-512 builds give the same bits (tests check it). This is the crate's
 //! only `unsafe`.
 //!
-//! Histories are carried over list rebuilds in linear time (both lists are
-//! sorted by (i, j)); a history is forgotten when its pair separates, or
+//! Histories are carried over list rebuilds in linear time (each contact
+//! (i, j) looked up in row i of the new list); a history is forgotten when its pair separates, or
 //! leaves the list. Frozen beads keep their fractional coordinates;
 //! constant external forces can act on chosen beads (treatment II of
 //! rattlers, Sec. III E 1). [`in_spatial_order`] relabels a packing's beads

@@ -1,76 +1,40 @@
-//! The CSR assembly: two stable counting sorts of the found pairs, by `j`
-//! and then by `i` (LSD radix on the pair of indices). Linear time,
-//! branch-free (sorting each short row on its own cost a mispredicted loop
-//! exit per row), and the result does not depend on the order the pairs
-//! were found in. The first sort moves 4-byte pair indices, not 12-byte
-//! pairs: its scattered writes stay in the L1 cache, and only the second
-//! one scatters whole pairs.
+//! The CSR assembly: one stable counting sort of the found pairs by `i`.
+//! Linear time and branch-free; within a row the pairs keep the order the
+//! search found them in (deterministic: the same positions and box give
+//! the same order).
 
 use crate::NeighborPair;
 
-/// Run starts of the pairs by `i` (`rows`) and by `j` (`columns`), for
-/// indices below `n`: `n + 1` entries each, the last one the total.
-pub(crate) fn row_and_column_starts(
-    pairs: &[NeighborPair],
+/// `found` (the pairs of each slab, taken in slab order) sorted into rows
+/// by `i` in `out`, with `rows` the `n + 1` row starts; `next` is scratch.
+pub(crate) fn sort_into_rows<'a>(
+    found: impl Iterator<Item = &'a [NeighborPair]> + Clone,
     n: usize,
     rows: &mut Vec<u32>,
-    columns: &mut Vec<u32>,
-) {
-    for starts in [&mut *rows, &mut *columns] {
-        starts.clear();
-        starts.resize(n + 1, 0);
-    }
-    // Plain slices, so their pointers stay in registers.
-    let (rows, columns) = (&mut rows[..], &mut columns[..]);
-    for pair in pairs {
-        rows[pair.i as usize] += 1;
-        columns[pair.j as usize] += 1;
-    }
-    counts_to_starts(rows);
-    counts_to_starts(columns);
-}
-
-/// Turns per-bucket counts into run starts: afterwards `starts[b]` is the
-/// first slot of bucket `b`, and the last entry (a spare count of zero)
-/// the total.
-fn counts_to_starts(starts: &mut [u32]) {
-    let mut total = 0u32;
-    for start in starts.iter_mut() {
-        (*start, total) = (total, total + *start);
-    }
-}
-
-/// The indices of `pairs` ordered by `j`, stable; `next` (the column
-/// starts) is advanced to the column ends.
-pub(crate) fn order_by_column(pairs: &[NeighborPair], next: &mut [u32], by_j: &mut Vec<u32>) {
-    by_j.resize(pairs.len(), 0);
-    let by_j = &mut by_j[..];
-    for (k, pair) in pairs.iter().enumerate() {
-        let slot = &mut next[pair.j as usize];
-        // k < pairs.len() ≤ u32::MAX, checked by the caller.
-        by_j[*slot as usize] = k as u32;
-        *slot += 1;
-    }
-}
-
-/// `pairs` in `(i, j)` order: taken in the order `by_j`, each placed at the
-/// next free slot of its row; `next` (a copy of the row starts) is
-/// advanced to the row ends.
-pub(crate) fn place_in_rows(
-    pairs: &[NeighborPair],
-    by_j: &[u32],
-    next: &mut [u32],
+    next: &mut Vec<u32>,
     out: &mut Vec<NeighborPair>,
 ) {
+    rows.clear();
+    rows.resize(n + 1, 0);
+    // A plain slice, so its pointer stays in a register.
+    let counts = &mut rows[..];
+    for pair in found.clone().flatten() {
+        counts[pair.i as usize] += 1;
+    }
+    let mut total = 0u32;
+    for start in counts.iter_mut() {
+        (*start, total) = (total, total + *start);
+    }
+    next.clear();
+    next.extend_from_slice(rows);
     const BLANK: NeighborPair = NeighborPair {
         i: 0,
         j: 0,
         image: [0; 3],
     };
-    out.resize(pairs.len(), BLANK);
-    let out = &mut out[..];
-    for &k in by_j {
-        let pair = pairs[k as usize];
+    out.resize(total as usize, BLANK);
+    let (out, next) = (&mut out[..], &mut next[..]);
+    for &pair in found.flatten() {
         let slot = &mut next[pair.i as usize];
         out[*slot as usize] = pair;
         *slot += 1;

@@ -25,6 +25,20 @@ pub enum NeighborError {
         /// The smallest admissible length (exclusive), 2·(cutoff + skin).
         minimum: f64,
     },
+    /// A box edge is so long that the f32 pair search cannot resolve
+    /// distances near the range (its error bound would exceed about half
+    /// the range): more than 2²⁰·(cutoff + skin).
+    #[error(
+        "box length L{axis} = {length} is too large: the pair search resolves boxes up to 2^20·(cutoff + skin) = {maximum}"
+    )]
+    BoxTooLarge {
+        /// Axis 1, 2 or 3.
+        axis: usize,
+        /// The edge length, in bead diameters.
+        length: f64,
+        /// The largest admissible length.
+        maximum: f64,
+    },
     /// A fractional coordinate is NaN, infinite, or so far outside the
     /// cell (|s| > 32) that it cannot be a bead that was wrapped recently.
     #[error("bead {bead}: fractional coordinate s{axis} = {value} is not finite or lies outside [-32, 32]")]
@@ -36,8 +50,9 @@ pub enum NeighborError {
         /// The rejected coordinate.
         value: f64,
     },
-    /// More beads than a `u32` pair index can address.
-    #[error("{count} beads exceed the neighbour-list limit of u32::MAX")]
+    /// More beads than a `u32` pair index can address, or so many that
+    /// the beads and their ghost copies exceed 2³¹ entries.
+    #[error("{count} beads exceed the neighbour list's index range (u32 bead indices, 2^31 entries with ghost copies)")]
     TooManyBeads {
         /// Number of beads passed.
         count: usize,

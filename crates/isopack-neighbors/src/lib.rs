@@ -4,9 +4,9 @@
 //! What it does: bins beads by fractional coordinates into cells at least
 //! `cutoff + skin` wide (re-dimensioned at every build, correct with one or
 //! two cells along an axis and for beads exactly on cell or box faces);
-//! lists every pair closer than `cutoff + skin` once (`i < j`), sorted by
-//! `(i, j)` in CSR rows, with the periodic image of each pair
-//! ([`VerletList`], [`NeighborPair`]); answers in O(n), without allocation,
+//! lists every pair closer than `cutoff + skin` once (`i < j`) in CSR rows
+//! by `i`, with the periodic image of each pair ([`VerletList`],
+//! [`NeighborPair`]); answers in O(n), without allocation,
 //! whether the list is still provably complete after bead moves *and* box
 //! deformation ([`VerletList::is_valid`], proof in the [`VerletList`] doc);
 //! and proposes a spatial (Morton) ordering of beads for cache locality
@@ -14,11 +14,15 @@
 //! can run on the rayon pool ([`VerletList::set_parallel`]), and runs
 //! compiled for AVX-512 (its inner loop written with intrinsics) or AVX2
 //! on x86-64 CPUs that have them (detected at run time); the list is the
-//! same bit for bit either way.
+//! same bit for bit either way. Candidates are tested in f32, sixteen at a
+//! time, against thresholds from an error bound; the few the bound leaves
+//! undecided are re-tested in f64, so the list is exactly the f64 one.
 //!
-//! Sorted `(i, j)` order is the pair identity the MD engine relies on: the
-//! tangential history of each contact is carried from the old list to the
-//! new one by merging two sorted sequences in linear time.
+//! The pair identity the MD engine relies on is `(i, j)` with its CSR row:
+//! the tangential history of a contact `(i, j)` is carried to the new list
+//! by looking `j` up in row `i` (a few entries: the neighbours of one bead
+//! within `cutoff + skin`), so the carry takes time linear in the number of
+//! contacts. Within a row the pairs are in search order, not sorted by `j`.
 //!
 //! What it does not: no forces, no contact history, no integration, no
 //! files. It owns no paper equation; it serves the pair sums of eqs. 6–8

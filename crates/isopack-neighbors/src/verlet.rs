@@ -3,8 +3,8 @@ use isopack_core::Cell;
 
 use rayon::prelude::*;
 
-use crate::bins::{Bins, SearchScratch};
-use crate::counting::{order_by_column, place_in_rows, row_and_column_starts};
+use crate::bins::{Bins, SearchScratch, MAX_LENGTH_IN_RANGES};
+use crate::counting::sort_into_rows;
 use crate::{NeighborError, NeighborPair};
 
 /// Relative floating-point allowance of the validity criterion, times
@@ -16,9 +16,10 @@ const ROUNDING_ALLOWANCE: f64 = 1e-12;
 /// may change between builds.
 ///
 /// [`build`](Self::build) lists every pair whose centre distance is below
-/// `cutoff + skin`, once, with `i < j`, sorted by `(i, j)` (CSR rows =
-/// runs of equal `i`, see [`row_offsets`](Self::row_offsets)), and with the
-/// periodic image of each pair so the force loop needs no re-wrapping.
+/// `cutoff + skin`, once, with `i < j`, in CSR rows by `i` (see
+/// [`row_offsets`](Self::row_offsets); within a row in search order, the
+/// same for the same positions and box), and with the periodic image of
+/// each pair so the force loop needs no re-wrapping.
 ///
 /// # Rebuild criterion (deforming box)
 ///
@@ -60,11 +61,8 @@ pub struct VerletList {
     /// Search buffers and found pairs of each slab of z-layers.
     slabs: Vec<SearchScratch>,
     parallel: bool,
-    /// Scratch of the sort: the pairs of all slabs in one run (when there
-    /// are several), their indices ordered by `j`, and the runs of `j`.
-    joined: Vec<NeighborPair>,
-    by_j: Vec<u32>,
-    column_offsets: Vec<u32>,
+    /// Scratch of the sort: the next free slot of each row.
+    next_slot: Vec<u32>,
 }
 
 impl VerletList {
@@ -89,17 +87,15 @@ impl VerletList {
             bins: Bins::default(),
             slabs: Vec::new(),
             parallel: false,
-            joined: Vec::new(),
-            by_j: Vec::new(),
-            column_offsets: Vec::new(),
+            next_slot: Vec::new(),
         })
     }
 
     /// Full rebuild from fractional positions `s` (normally wrapped into
     /// `[0,1)³`; coordinates within [-32, 32] are accepted and their images
-    /// accounted for). Errors if any box length is ≤ 2·(cutoff + skin), a
-    /// coordinate is not finite or out of range, or there are more than
-    /// `u32::MAX` beads. After an error the list is invalid until rebuilt.
+    /// accounted for). Errors if any box length is not within
+    /// (2, 2²⁰]·(cutoff + skin), a coordinate is not finite or out of
+    /// range, or there are more beads than the indices address. After an error the list is invalid until rebuilt.
     /// The serial search does not allocate once its buffers have grown to
     /// the system size.
     pub fn build(&mut self, cell: &Cell, s: &[DVec3]) -> Result<(), NeighborError> {
@@ -118,8 +114,17 @@ impl VerletList {
                 });
             }
         }
+        for (axis, length) in lengths.to_array().into_iter().enumerate() {
+            if length > MAX_LENGTH_IN_RANGES * range {
+                return Err(NeighborError::BoxTooLarge {
+                    axis: axis + 1,
+                    length,
+                    maximum: MAX_LENGTH_IN_RANGES * range,
+                });
+            }
+        }
         self.bins.bin(lengths, range, s)?;
-        self.search(lengths, range);
+        self.search(s, lengths, range);
         let found: usize = self.slabs.iter().map(|slab| slab.pairs.len()).sum();
         if u32::try_from(found).is_err() {
             return Err(NeighborError::TooManyPairs { count: found });
@@ -136,7 +141,7 @@ impl VerletList {
     /// The pair search, over slabs of z-layers on the rayon pool when
     /// [`set_parallel`](Self::set_parallel) asked for it. Each slab keeps
     /// its own buffers across builds.
-    fn search(&mut self, lengths: DVec3, range: f64) {
+    fn search(&mut self, s: &[DVec3], lengths: DVec3, range: f64) {
         let layers = self.bins.z_layers();
         let slabs = if self.parallel {
             (2 * rayon::current_num_threads()).min(layers)
@@ -149,34 +154,21 @@ impl VerletList {
         let bins = &self.bins;
         let slab_layers = |k: usize| k * layers / slabs..(k + 1) * layers / slabs;
         if slabs == 1 {
-            bins.search(0..layers, lengths, range, &mut self.slabs[0]);
+            bins.search(0..layers, s, lengths, range, &mut self.slabs[0]);
         } else {
             self.slabs
                 .par_iter_mut()
                 .enumerate()
-                .for_each(|(k, slab)| bins.search(slab_layers(k), lengths, range, slab));
+                .for_each(|(k, slab)| bins.search(slab_layers(k), s, lengths, range, slab));
         }
     }
 
     /// The pairs of all slabs sorted into CSR rows (see
     /// [`counting`](crate::counting)).
     fn sort_into_rows(&mut self, n: usize) {
-        let found: &[NeighborPair] = match self.slabs.as_slice() {
-            [slab] => &slab.pairs,
-            slabs => {
-                self.joined.clear();
-                for slab in slabs {
-                    self.joined.extend_from_slice(&slab.pairs);
-                }
-                &self.joined
-            }
-        };
-        let (rows, columns) = (&mut self.row_offsets, &mut self.column_offsets);
-        row_and_column_starts(found, n, rows, columns);
-        order_by_column(found, columns, &mut self.by_j);
-        // Placing advances the starts it is given: `rows` must keep them.
-        columns.copy_from_slice(rows);
-        place_in_rows(found, &self.by_j, columns, &mut self.pairs);
+        let found = self.slabs.iter().map(|slab| slab.pairs.as_slice());
+        let (rows, next) = (&mut self.row_offsets, &mut self.next_slot);
+        sort_into_rows(found, n, rows, next, &mut self.pairs);
     }
 
     /// Runs the pair search of later builds in parallel on the current rayon
@@ -224,8 +216,9 @@ impl VerletList {
         Ok(true)
     }
 
-    /// All pairs closer than `cutoff + skin` at the last build, sorted by
-    /// `(i, j)`, each once, `i < j`. Empty before the first build.
+    /// All pairs closer than `cutoff + skin` at the last build, each once,
+    /// `i < j`, in rows of increasing `i` (within a row in search order,
+    /// not by `j`). Empty before the first build.
     pub fn pairs(&self) -> &[NeighborPair] {
         &self.pairs
     }

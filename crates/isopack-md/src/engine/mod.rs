@@ -428,8 +428,8 @@ impl Md {
                 step: self.step,
                 source,
             })?;
-        let pairs = self.neighbors.pairs();
-        self.store.restore(pairs, self.acc.len());
+        let (pairs, rows) = (self.neighbors.pairs(), self.neighbors.row_offsets());
+        self.store.restore(pairs, rows, self.acc.len());
         Ok(())
     }
 

@@ -16,7 +16,7 @@ impl Md {
     /// contacts sorted by (i, j) with their elastic N and tangential T.
     pub fn packing(&self) -> Packing {
         let lengths = self.cell.lengths();
-        let contacts = (self.store.touching())
+        let mut contacts: Vec<ContactRecord> = (self.store.touching())
             .map(|c| ContactRecord {
                 i: c.i,
                 j: c.j,
@@ -25,6 +25,8 @@ impl Md {
                 tangential: c.history.tangential,
             })
             .collect();
+        // The list keeps each row in search order; packings are sorted.
+        contacts.sort_unstable_by_key(|c| (c.i, c.j));
         Packing {
             cell: self.cell,
             diameter: 1.0,

@@ -1,5 +1,6 @@
-//! The distance test of one home bead against a group of [`LANES`]
-//! consecutive sorted beads, and the compaction of the kept ones: fixed-size
+//! The f32 distance test of one home bead against a group of [`LANES`]
+//! entries (two chunks of up to [`CHUNK`] consecutive entries), the bound
+//! that makes it exact, and the compaction of the kept lanes: fixed-size
 //! loops without data-dependent branches, which the compiler turns into
 //! vector instructions.
 
@@ -7,22 +8,27 @@ use glam::DVec3;
 
 use super::Bins;
 
-/// Candidates tested at once. Strips hold about five beads at Φ = 0.64, so
-/// one group covers most of them and the group loop rarely runs twice.
-pub(super) const LANES: usize = 8;
+/// Lanes tested at once: sixteen f32, one 512-bit register.
+pub(super) const LANES: usize = 16;
 
-/// For each lane mask, the lanes of its set bits in increasing order.
-static KEPT_LANES: [[u32; LANES]; 1 << LANES] = kept_lanes();
+/// Consecutive entries per chunk, two chunks to a group. Strips hold about
+/// five entries at Φ = 0.64: a chunk covers nine strips in ten.
+pub(super) const CHUNK: usize = 8;
 
-/// Number of set bits of each lane mask (baseline x86-64 has no `popcnt`).
-static KEPT_COUNT: [u8; 1 << LANES] = kept_count();
+/// Set on a kept partner whose f32 squared distance lies within the error
+/// bound of the range: the conversion re-tests it in f64. Sorted indices
+/// stay below it (see [`Bins::bin`]).
+pub(super) const UNSURE: u32 = 1 << 31;
 
-const fn kept_lanes() -> [[u32; LANES]; 1 << LANES] {
-    let mut table = [[0; LANES]; 1 << LANES];
+/// For each mask of a chunk, the lanes of its set bits in increasing order.
+static KEPT_LANES: [[u32; CHUNK]; 1 << CHUNK] = kept_lanes();
+
+const fn kept_lanes() -> [[u32; CHUNK]; 1 << CHUNK] {
+    let mut table = [[0; CHUNK]; 1 << CHUNK];
     let mut mask = 0;
-    while mask < 1 << LANES {
+    while mask < 1 << CHUNK {
         let (mut lane, mut kept) = (0, 0);
-        while lane < LANES {
+        while lane < CHUNK {
             if mask >> lane & 1 == 1 {
                 table[mask][kept] = lane as u32;
                 kept += 1;
@@ -34,76 +40,76 @@ const fn kept_lanes() -> [[u32; LANES]; 1 << LANES] {
     table
 }
 
-const fn kept_count() -> [u8; 1 << LANES] {
-    let mut table = [0; 1 << LANES];
-    let mut mask = 0;
-    while mask < 1 << LANES {
-        table[mask] = (mask as u32).count_ones() as u8;
-        mask += 1;
-    }
-    table
+/// Consecutive sorted entries `start..start + len`, `len ≤ CHUNK`, tested
+/// in one half of a group.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Chunk {
+    pub(super) start: u32,
+    pub(super) len: u32,
 }
 
-/// A home bead: its sorted index and wrapped position.
-#[derive(Clone, Copy)]
-pub(super) struct Home {
-    pub(super) index: u32,
-    pub(super) p: [f64; 3],
-    /// Input index and packed image offset of the home bead's entry.
-    pub(super) bead: u32,
-    pub(super) offset: u32,
+/// Squared-distance thresholds of the f32 test (real units²), from the
+/// error bound below: every pair closer than the range (as the conversion
+/// measures it in f64) has an f32 `d² < keep`, and every pair with f32
+/// `d² < sure` is closer than the range. Kept pairs at `d² ≥ sure` are
+/// re-tested in f64.
+///
+/// The bound, per axis of length L: a stored coordinate is `L·(p + g)`,
+/// `p ∈ [0,1)`, `g ∈ {−1,0,1}`, so within 2L of 0, computed in f64 and
+/// rounded once to f32 (relative error u = 2⁻²⁴); their difference is
+/// rounded once more. For a candidate within the range `r`, its f32
+/// difference is thus within `δ_α ≈ u·(4L + r)` of the f64 separation
+/// (itself within 1e-12·L of the exact one, from |s| ≤ 32). The vector
+/// error `δ = |δ_α|` moves the distance by at most δ; the f32 sum of
+/// squares adds at most 3u relative (counted 8u here).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Thresholds {
+    pub(super) keep: f32,
+    pub(super) sure: f32,
 }
 
-impl Home {
-    #[inline(always)]
-    pub(super) fn new(bins: &Bins, index: u32) -> Self {
-        let a = index as usize;
-        let entry = bins.entry[a];
-        Home {
-            index,
-            p: [bins.x[a], bins.y[a], bins.z[a]],
-            bead: entry.bead,
-            offset: entry.offset,
+impl Thresholds {
+    pub(super) fn new(lengths: DVec3, range: f64) -> Self {
+        const U: f64 = 1.0 / (1u64 << 24) as f64;
+        let axis = |l: f64| 1.01 * U * (4.0 * l + range + 1.0) + 1e-12 * l;
+        let delta = DVec3::from_array(lengths.to_array().map(axis)).length();
+        let keep = (range + delta).powi(2) * (1.0 + 8.0 * U);
+        let sure = (range - delta).max(0.0).powi(2) * (1.0 - 8.0 * U);
+        Thresholds {
+            keep: f32_at_least(keep),
+            sure: f32_at_most(sure),
         }
     }
 }
 
-/// What is common to the kept partners of one home bead in one strip:
-/// the home bead's input index and the part of the image it fixes (the
-/// strip's shift plus the home entry's offset, see
-/// [`packed::image`](super::packed::image)), as one `u64` so that a group
-/// of lanes takes one broadcast store.
-#[derive(Clone, Copy, Debug, Default)]
-#[repr(transparent)]
-pub(super) struct Tag(u64);
-
-impl Tag {
-    #[inline(always)]
-    pub(super) fn new(bead: u32, image: u32) -> Self {
-        Tag(u64::from(bead) | u64::from(image) << 32)
-    }
-
-    /// The home bead's input index and its part of the image.
-    #[inline(always)]
-    pub(super) fn get(self) -> (u32, u32) {
-        (self.0 as u32, (self.0 >> 32) as u32)
-    }
-
-    /// The tag as stored.
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    pub(super) fn bits(self) -> u64 {
-        self.0
+/// The smallest f32 not below `x` (finite, ≥ 0).
+fn f32_at_least(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x {
+        f.next_up()
+    } else {
+        f
     }
 }
 
-/// Kept candidates of a search, in search order, as two columns.
+/// The largest f32 not above `x` (finite, ≥ 0).
+fn f32_at_most(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+/// Kept candidates of a search, in search order, as two columns of sorted
+/// indices.
 #[derive(Debug, Default, Clone)]
 pub(super) struct Hits {
-    /// Sorted index of the partner.
+    /// The partner, with [`UNSURE`] set if it needs the f64 test.
     pub(super) partner: Vec<u32>,
-    /// Home bead and strip the partner was found from.
-    pub(super) tag: Vec<Tag>,
+    /// The home bead it was found from.
+    pub(super) home: Vec<u32>,
     pub(super) len: usize,
 }
 
@@ -117,14 +123,14 @@ impl Hits {
         if end > self.partner.len() {
             let size = (2 * end).max(1024);
             self.partner.resize(size, 0);
-            self.tag.resize(size, Tag::default());
+            self.home.resize(size, 0);
         }
         // One common length, so one bounds check serves both stores.
-        let room = self.partner.len().min(self.tag.len());
+        let room = self.partner.len().min(self.home.len());
         HitWriter {
             written: self.len,
             partner: &mut self.partner[..room],
-            tag: &mut self.tag[..room],
+            home: &mut self.home[..room],
             len: &mut self.len,
         }
     }
@@ -134,26 +140,33 @@ impl Hits {
 /// the count is stored back when dropped.
 pub(super) struct HitWriter<'a> {
     partner: &'a mut [u32],
-    tag: &'a mut [Tag],
+    home: &'a mut [u32],
     len: &'a mut usize,
     written: usize,
 }
 
 impl HitWriter<'_> {
-    /// Appends the partners `first + lane` of the set bits of `mask`.
-    /// Branch-free: all lanes are written, the count advances by the
-    /// number of set bits.
+    /// Appends the kept lanes `keep` of `group` found from `home`, those
+    /// of `unsure` flagged. Branch-free: each chunk's lanes are all
+    /// written, the count advances by the number kept.
     #[inline(always)]
-    pub(super) fn push_lanes(&mut self, first: u32, mask: usize, tag: Tag) {
-        let at = self.written;
-        *group(self.partner, at) = KEPT_LANES[mask].map(|lane| first + lane);
-        *group(self.tag, at) = [tag; LANES];
-        self.written += usize::from(KEPT_COUNT[mask]);
+    pub(super) fn push_lanes(&mut self, group: &Group, keep: u16, unsure: u16, home: u32) {
+        for (half, chunk) in group.chunks.iter().enumerate() {
+            let (keep, unsure) = (
+                (keep >> (CHUNK * half)) as u8,
+                (unsure >> (CHUNK * half)) as u8,
+            );
+            let at = self.written;
+            *slots(self.partner, at) = KEPT_LANES[usize::from(keep)]
+                .map(|lane| (chunk.start + lane) | u32::from(unsure >> lane & 1) << 31);
+            *slots(self.home, at) = [home; CHUNK];
+            self.written += keep.count_ones() as usize;
+        }
     }
 
-    /// [`push_lanes`](Self::push_lanes) for the AVX-512 scan: `partners`
-    /// holds `first + lane` in its low eight 32-bit lanes, `tag` the tag
-    /// in each 64-bit lane, `mask` the kept lanes; they are packed by
+    /// [`push_lanes`](Self::push_lanes) for the AVX-512 test: `partners`
+    /// holds each lane's sorted index with [`UNSURE`] already set, `home`
+    /// the home index in every lane; the kept lanes are packed by
     /// `vpcompressd` (in lane order, like the table).
     ///
     /// # Safety
@@ -166,25 +179,23 @@ impl HitWriter<'_> {
     pub(super) unsafe fn push_compressed(
         &mut self,
         partners: std::arch::x86_64::__m512i,
-        mask: u8,
-        tag: std::arch::x86_64::__m512i,
+        keep: u16,
+        home: std::arch::x86_64::__m512i,
     ) {
-        use std::arch::x86_64::{
-            _mm256_storeu_si256, _mm512_castsi512_si256, _mm512_maskz_compress_epi32,
-            _mm512_storeu_si512,
-        };
+        use std::arch::x86_64::{_mm512_maskz_compress_epi32, _mm512_storeu_si512};
         let at = self.written;
-        let kept = _mm512_maskz_compress_epi32(u16::from(mask), partners);
-        // SAFETY: `group` gives `LANES` slots (eight `u32`, eight `Tag`s of
-        // one `u64` each, `repr(transparent)`): 32 and 64 bytes, written
-        // unaligned.
+        let kept = _mm512_maskz_compress_epi32(keep, partners);
+        let (partner, homes) = (
+            slots::<LANES>(self.partner, at),
+            slots::<LANES>(self.home, at),
+        );
+        // SAFETY: `slots` gives sixteen `u32` (64 bytes) of each column,
+        // written unaligned.
         unsafe {
-            let partner = group(self.partner, at).as_mut_ptr();
-            _mm256_storeu_si256(partner.cast(), _mm512_castsi512_si256(kept));
-            let tags = group(self.tag, at).as_mut_ptr();
-            _mm512_storeu_si512(tags.cast(), tag);
+            _mm512_storeu_si512(partner.as_mut_ptr().cast(), kept);
+            _mm512_storeu_si512(homes.as_mut_ptr().cast(), home);
         }
-        self.written += mask.count_ones() as usize;
+        self.written += keep.count_ones() as usize;
     }
 }
 
@@ -194,126 +205,105 @@ impl Drop for HitWriter<'_> {
     }
 }
 
-/// The `LANES` slots of `column` from `first` on (the writer reserved
+/// The `K ≤ LANES` slots of `column` from `first` on (the writer reserved
 /// them).
 #[inline(always)]
-fn group<T>(column: &mut [T], first: usize) -> &mut [T; LANES] {
-    let Some(group) = column[first..].first_chunk_mut() else {
+fn slots<const K: usize>(column: &mut [u32], first: usize) -> &mut [u32; K] {
+    let Some(slots) = column[first..].first_chunk_mut() else {
         unreachable!("the writer reserved a group of lanes past its count");
     };
-    group
+    slots
 }
 
-/// What the distance test needs: the position columns (x, y, z and the
-/// ghosts' x shift), cut to one common length so that one bounds check
-/// serves all loads of a group; box lengths and squared range.
-/// `AVX512`: scan with the AVX-512 intrinsics of
-/// [`avx512::scan`](super::avx512::scan) (only in the search compiled for
-/// AVX-512).
+/// What the distance test needs: the coordinate columns, cut to one
+/// common length so that one bounds check serves all loads of a group,
+/// and the thresholds. `AVX512`: test with the intrinsics of
+/// [`avx512::test_group`](super::avx512::test_group) (only in the search
+/// compiled for AVX-512).
 #[derive(Clone, Copy)]
 pub(super) struct Probe<'a, const AVX512: bool> {
-    pub(super) columns: [&'a [f64]; 4],
-    pub(super) lengths: [f64; 3],
-    pub(super) range2: f64,
+    pub(super) columns: [&'a [f32]; 3],
+    pub(super) limits: Thresholds,
 }
 
 impl<'a> Probe<'a, false> {
-    /// The probe of a search over `bins` with the range `range`.
+    /// The probe of a search over `bins` for pairs closer than `range` in
+    /// a box of `lengths`.
     pub(super) fn new(bins: &'a Bins, lengths: DVec3, range: f64) -> Self {
-        let columns = [&bins.x, &bins.y, &bins.z, &bins.shift_x];
+        let columns = [&bins.x, &bins.y, &bins.z];
         let len = columns.iter().map(|c| c.len()).min().unwrap_or(0);
         Probe {
             columns: columns.map(|c| &c[..len]),
-            lengths: lengths.to_array(),
-            range2: range * range,
+            limits: Thresholds::new(lengths, range),
         }
     }
 
-    /// The same probe scanning with AVX-512 intrinsics; for the search
+    /// The same probe testing with AVX-512 intrinsics; for the search
     /// compiled for AVX-512 only.
     #[cfg(target_arch = "x86_64")]
     pub(super) fn for_avx512(self) -> Probe<'a, true> {
-        let Probe {
-            columns,
-            lengths,
-            range2,
-        } = self;
-        Probe {
-            columns,
-            lengths,
-            range2,
-        }
+        let Probe { columns, limits } = self;
+        Probe { columns, limits }
     }
 }
 
-/// Mask of the first `len` lanes (all of them from `LANES` on): lanes past
-/// a strip's end belong to other cells.
-#[inline(always)]
-pub(super) fn lane_limit(len: usize) -> usize {
-    (1 << len.min(LANES)) - 1
-}
-
-/// The `LANES` entries of `column` from `first` on (the columns are
-/// padded, so they exist).
-#[inline(always)]
-fn lanes<T: Copy + Default>(column: &[T], first: usize) -> [T; LANES] {
-    let mut lanes = [T::default(); LANES];
-    lanes.copy_from_slice(&column[first..first + LANES]);
-    lanes
-}
-
-/// A group of [`LANES`] consecutive sorted entries: positions and x shifts.
+/// A group of [`LANES`] entries: two chunks' coordinates and sorted
+/// indices, and which lanes hold an entry.
 pub(super) struct Group {
-    p: [[f64; LANES]; 3],
-    shift_x: [f64; LANES],
+    p: [[f32; LANES]; 3],
+    index: [u32; LANES],
+    valid: u16,
+    chunks: [Chunk; 2],
 }
 
 impl<const AVX512: bool> Probe<'_, AVX512> {
-    /// The group of entries `first..first + LANES`; the x shifts only if
-    /// `SHIFTED` (else zero).
+    /// The group of the chunks `low` (lanes 0–7) and `high` (8–15).
     #[inline(always)]
-    pub(super) fn group<const SHIFTED: bool>(&self, first: usize) -> Group {
-        let [x, y, z, shift_x] = self.columns;
+    pub(super) fn group(&self, chunks: [Chunk; 2]) -> Group {
+        let half = |column: &[f32], chunk: Chunk| -> [f32; CHUNK] {
+            let start = chunk.start as usize;
+            let mut lanes = [0.0; CHUNK];
+            // The columns hold a chunk of padding past the last entry.
+            lanes.copy_from_slice(&column[start..start + CHUNK]);
+            lanes
+        };
+        let both = |column: &[f32]| -> [f32; LANES] {
+            let (low, high) = (half(column, chunks[0]), half(column, chunks[1]));
+            std::array::from_fn(|k| if k < CHUNK { low[k] } else { high[k - CHUNK] })
+        };
+        let [x, y, z] = self.columns;
+        let valid = |chunk: Chunk| (1u16 << chunk.len.min(CHUNK as u32)) - 1;
         Group {
-            p: [lanes(x, first), lanes(y, first), lanes(z, first)],
-            shift_x: if SHIFTED {
-                lanes(shift_x, first)
-            } else {
-                [0.0; LANES]
-            },
+            p: [both(x), both(y), both(z)],
+            index: std::array::from_fn(|k| chunks[k / CHUNK].start + (k % CHUNK) as u32),
+            valid: valid(chunks[0]) | valid(chunks[1]) << CHUNK,
+            chunks,
         }
     }
 
-    /// Mask of the lanes of `group` closer than the range to `home`, seen
-    /// through the strip's shift `(shift_x, shift_yz)`:
-    /// `|L·((p_b − p_a) + shift)|² < range²` per lane, in the operation
-    /// order of `Cell::separation`, squared as `(x² + y²) + z²`. Without `SHIFTED`
-    /// (all shifts zero) the additions are left out: `d + 0 = d` exactly, up
-    /// to the sign of a zero, which squaring removes. Every operand is a
-    /// full group of lanes, so each step is one vector operation across
-    /// lanes (not across axes).
+    /// The kept lanes of `group` for the home entry `home` (those after it
+    /// with f32 `d² < keep`) and, among them, those with `d² ≥ sure`.
+    /// Squared as `(x² + y²) + z²`, without fused multiply-adds.
     #[inline(always)]
-    pub(super) fn close_lanes<const SHIFTED: bool>(
-        &self,
-        home: &Home,
-        group: &Group,
-        shift_yz: [f64; 2],
-    ) -> usize {
-        let shifts = [group.shift_x, [shift_yz[0]; LANES], [shift_yz[1]; LANES]];
-        let axis = |a: usize| -> [f64; LANES] {
-            let (p, home, length) = (&group.p[a], [home.p[a]; LANES], [self.lengths[a]; LANES]);
+    pub(super) fn close_lanes(&self, group: &Group, home: u32) -> (u16, u16) {
+        let h = home as usize;
+        let [x, y, z] = self.columns;
+        let home_p = [x[h], y[h], z[h]];
+        let axis = |a: usize| -> [f32; LANES] {
             std::array::from_fn(|k| {
-                let d = p[k] - home[k];
-                let d = length[k] * if SHIFTED { d + shifts[a][k] } else { d };
+                let d = group.p[a][k] - home_p[a];
                 d * d
             })
         };
         let (ax, ay, az) = (axis(0), axis(1), axis(2));
-        let d2: [f64; LANES] = std::array::from_fn(|k| ax[k] + ay[k] + az[k]);
-        let mut mask = 0;
-        for (k, &d2) in d2.iter().enumerate() {
-            mask |= usize::from(d2 < self.range2) << k;
+        let (mut keep, mut unsure) = (0u16, 0u16);
+        for k in 0..LANES {
+            let d2 = ax[k] + ay[k] + az[k];
+            let after = group.index[k] > home;
+            keep |= u16::from(after && d2 < self.limits.keep) << k;
+            unsure |= u16::from(d2 >= self.limits.sure) << k;
         }
-        mask
+        keep &= group.valid;
+        (keep, unsure & keep)
     }
 }

@@ -10,44 +10,52 @@ mod search;
 
 pub(crate) use search::SearchScratch;
 
+use lanes::{CHUNK, UNSURE};
+
 /// Largest |s| accepted by the binning: far enough for beads that drifted
 /// between builds, small enough that every image fits an `i8`.
 const MAX_ABS_FRACTIONAL: f64 = 32.0;
 
+/// Largest box length, in units of the range, that the f32 test resolves:
+/// there its error bound reaches about half the range.
+pub(crate) const MAX_LENGTH_IN_RANGES: f64 = (1u32 << 20) as f64;
+
 /// Linked cells in fractional coordinates: a cell-sorted copy of the beads,
-/// with cells at least `width` wide along each axis.
+/// with cells at least `width` wide along each axis, and ghost cells.
 ///
-/// Cells are numbered x fastest. Each x-row of cells is stored with a ghost
-/// cell at both ends (a copy of the last cell seen through the shift −1
-/// before the row, of the first cell seen through +1 after it), so the
-/// x-neighbours −1, 0, +1 of any cell are three cells adjacent in memory:
-/// the search never splits a strip at a periodic boundary. Any number of
-/// cells ≥ 1 per axis is handled: with one or two cells the offsets −1 and
-/// +1 reach the same cell through different images, which the shifts keep
-/// apart.
+/// The real cells `(cx, cy, cz)` sit in an extended grid of
+/// `(mx + 2) × (my + 2) × (mz + 1)` cells numbered x fastest, whose border
+/// cells (x = −1 and mx, y = −1 and my, z = mz) are ghost copies of the
+/// real cells they are periodic images of, each entry shifted by its
+/// image: every cell of a home cell's half stencil is then an ordinary
+/// cell of the grid, its x-rows of three cells adjacent in memory, and the
+/// search needs no shifts. Any number of cells ≥ 1 per axis is handled: with
+/// one or two cells the offsets −1 and +1 reach the same real cell as
+/// different ghost copies.
 ///
-/// Positions are stored as columns (x, y, z and the ghost's x shift), padded
-/// with a group of [`lanes::LANES`] entries: a strip starts at most at the
-/// end of the sorted entries, so the search can always load a full group.
+/// Coordinates are stored in real units as f32 columns (x, y, z) for the
+/// 16-lane test, padded by a chunk of NaN: a chunk starts before the end
+/// of the entries, so the search can always load a full chunk.
 #[derive(Debug, Default, Clone)]
 pub(crate) struct Bins {
+    /// Real cells per axis.
     dims: [usize; 3],
-    /// Start of each cell of the extended rows in the sorted columns:
-    /// rows × (mx + 2) + 1 entries.
+    /// Start of each cell of the extended grid in the sorted columns: one
+    /// entry per cell and the total.
     start: Vec<u32>,
-    /// Wrapped fractional position `p = s − ⌊s⌋ ∈ [0,1)³`, in cell order.
-    x: Vec<f64>,
-    y: Vec<f64>,
-    z: Vec<f64>,
-    /// Shift along x of a ghost copy (−1 or +1), 0 for the bead itself.
-    shift_x: Vec<f64>,
+    /// `L·(p + g)` in f32, `p = s − ⌊s⌋ ∈ [0,1)³`, `g` the ghost shift.
+    x: Vec<f32>,
+    y: Vec<f32>,
+    z: Vec<f32>,
     /// Input index and image offset of each sorted entry.
     entry: Vec<Entry>,
     /// Scratch: per real cell, its bead count, then the next free slot.
     fill: Vec<u32>,
+    /// Scratch: first slot of each real cell in `order`, and the total.
+    first: Vec<u32>,
     /// Scratch: real cell of each bead, in input order.
     cell_of: Vec<u32>,
-    /// Scratch: the bead in each slot of a real cell.
+    /// Scratch: the beads of each real cell, by increasing index.
     order: Vec<u32>,
 }
 
@@ -57,16 +65,16 @@ pub(crate) struct Bins {
 struct Entry {
     /// Input index of the bead.
     bead: u32,
-    /// `⌊s⌋ − (shift_x, 0, 0)`, packed by [`packed::offset`]: what the
-    /// entry adds to a pair's image ([`packed::ZERO_OFFSET`] for real
-    /// copies when the caller wrapped).
+    /// `⌊s⌋ − g`, packed by [`packed::offset`]: what the entry adds to a
+    /// pair's image.
     offset: u32,
 }
 
 impl Bins {
-    /// Sorts the beads into cells at least `width` wide. At most
-    /// `max(2n, 27)` cells are made, so huge dilute boxes stay cheap (and
-    /// at most `u32::MAX`, so cell indices fit a `u32`).
+    /// Sorts the beads into cells at least `width` wide and lays out the
+    /// extended grid. At most `max(2n, 27)` real cells are made, so huge
+    /// dilute boxes stay cheap (and at most `u32::MAX`, so cell indices fit
+    /// a `u32`).
     pub(crate) fn bin(
         &mut self,
         lengths: DVec3,
@@ -75,6 +83,27 @@ impl Bins {
     ) -> Result<(), NeighborError> {
         let max_cells = (2 * s.len()).clamp(27, u32::MAX as usize);
         self.dims = grid_dims(lengths, width, max_cells);
+        let all_wrapped = self.count(s)?;
+        self.sort_by_cell();
+        let total = self.lay_out_grid();
+        // Sorted indices, with the [`UNSURE`] flag above them, and a group
+        // of lanes past the last entry must fit a `u32`.
+        if total + 2 * CHUNK > UNSURE as usize {
+            return Err(NeighborError::TooManyBeads { count: s.len() });
+        }
+        self.place_entries(lengths, s, total, all_wrapped);
+        Ok(())
+    }
+
+    /// Cells between consecutive x-rows and z-layers of the extended grid.
+    fn strides(&self) -> (usize, usize) {
+        let ext_x = self.dims[0] + 2;
+        (ext_x, ext_x * (self.dims[1] + 2))
+    }
+
+    /// The real cell of each bead (`cell_of`) and the bead count of each
+    /// cell (`fill`); whether every position is in [0,1)³ already.
+    fn count(&mut self, s: &[DVec3]) -> Result<bool, NeighborError> {
         let cells = self.dims.iter().product();
         self.fill.clear();
         self.fill.resize(cells, 0);
@@ -92,53 +121,23 @@ impl Bins {
             };
             let cell = cell_index(dims, p * scale);
             fill[cell] += 1;
-            // cell < u32::MAX, see above.
+            // cell < u32::MAX, see `bin`.
             *cell_of = cell as u32;
         }
-        let total = self.lay_out_rows();
-        self.place_beads(s, total, all_wrapped);
-        self.copy_ghosts();
-        Ok(())
+        Ok(all_wrapped)
     }
 
-    /// Fills `start` from the bead count of each cell (in `fill`), turns
-    /// `fill` into the first slot of each real cell, and returns the number
-    /// of sorted entries (beads and ghost copies).
-    fn lay_out_rows(&mut self) -> usize {
-        let mx = self.dims[0];
-        self.start.clear();
+    /// The beads of each real cell in `order`, by increasing index (a
+    /// counting sort on `cell_of`), from `first[c]` on.
+    fn sort_by_cell(&mut self) {
+        self.first.clear();
         let mut total = 0u32;
-        for row in self.fill.chunks_exact_mut(mx) {
-            // Ghost of the last cell, the cells, ghost of the first cell.
-            let ghosts = (row[mx - 1], row[0]);
-            self.start.push(total);
-            total += ghosts.0;
-            for count in row.iter_mut() {
-                self.start.push(total);
-                (*count, total) = (total, total + *count);
-            }
-            self.start.push(total);
-            total += ghosts.1;
+        for count in self.fill.iter_mut() {
+            self.first.push(total);
+            (*count, total) = (total, total + *count);
         }
-        self.start.push(total);
-        total as usize
-    }
-
-    /// Writes every bead to the next free slot of its cell, in input order
-    /// (so the beads of a cell are sorted by index); `all_wrapped` if every
-    /// position is in [0,1)³ already. Only the bead index is
-    /// scattered (`order`, small enough for the L1 cache); the columns are
-    /// then written in slot order, gathering the positions.
-    fn place_beads(&mut self, s: &[DVec3], total: usize, all_wrapped: bool) {
-        let padded = total + lanes::LANES;
-        // Every slot below `total` is written here or by `copy_ghosts`:
-        // only the padding needs a value (never closer than the range).
-        for column in [&mut self.x, &mut self.y, &mut self.z, &mut self.shift_x] {
-            column.resize(padded, f64::NAN);
-            column[total..].fill(f64::NAN);
-        }
-        self.entry.resize(padded, Entry::default());
-        self.order.resize(total, 0);
+        self.first.push(total);
+        self.order.resize(total as usize, 0);
         let (order, fill) = (&mut self.order[..], &mut self.fill[..]);
         for (b, &cell) in self.cell_of.iter().enumerate() {
             let slot = &mut fill[cell as usize];
@@ -146,49 +145,88 @@ impl Bins {
             order[*slot as usize] = b as u32;
             *slot += 1;
         }
+    }
+
+    /// Fills `start` for the extended grid from the real cells' counts and
+    /// returns the number of sorted entries (beads and ghost copies).
+    fn lay_out_grid(&mut self) -> usize {
+        self.start.clear();
+        let (start, first) = (&mut self.start, &self.first[..]);
+        let mut total = 0u32;
+        for_each_extended_cell(self.dims, |real, _| {
+            start.push(total);
+            total += first[real + 1] - first[real];
+        });
+        start.push(total);
+        total as usize
+    }
+
+    /// Writes the entries of every extended cell, each a copy of its real
+    /// cell's beads (in index order) seen through the cell's shift;
+    /// `all_wrapped` if every position is in [0,1)³ already.
+    fn place_entries(&mut self, lengths: DVec3, s: &[DVec3], total: usize, all_wrapped: bool) {
+        for column in [&mut self.x, &mut self.y, &mut self.z] {
+            // Every slot below `total` is written below: only the padding
+            // needs a value (NaN is never closer than the range).
+            column.resize(total + CHUNK, f32::NAN);
+            column[total..].fill(f32::NAN);
+        }
+        self.entry.resize(total, Entry::default());
         // Plain slices, so the column pointers stay in registers.
         let (x, y, z) = (&mut self.x[..], &mut self.y[..], &mut self.z[..]);
-        let (shift_x, entry) = (&mut self.shift_x[..], &mut self.entry[..]);
-        let ext = self.dims[0] + 2;
-        // The real cells of a row, between its two ghost cells.
-        for row in self.start.windows(ext + 1).step_by(ext) {
-            for slot in row[1] as usize..row[ext - 1] as usize {
-                let b = order[slot];
+        let (entry, order, first) = (&mut self.entry[..], &self.order[..], &self.first[..]);
+        let mut slot = 0;
+        for_each_extended_cell(self.dims, |real, shift| {
+            let g = DVec3::from_array(shift.map(f64::from));
+            let ghost_offset = packed::ghost_offset(shift);
+            for &b in &order[first[real] as usize..first[real + 1] as usize] {
                 let si = s[b as usize];
                 // `all_wrapped` is the same for every bead: the usual case
                 // skips the test.
                 let (p, offset) = if all_wrapped || is_wrapped(si) {
-                    (si, packed::ZERO_OFFSET)
+                    (si, ghost_offset)
                 } else {
                     let (p, floor) = wrap(si);
-                    (p, packed::offset(floor))
+                    let [gx, gy, gz] = shift;
+                    let offset = [floor[0] - gx, floor[1] - gy, floor[2] - gz, 0];
+                    (p, packed::offset(offset))
                 };
-                (x[slot], y[slot], z[slot], shift_x[slot]) = (p.x, p.y, p.z, 0.0);
+                let r = lengths * (p + g);
+                (x[slot], y[slot], z[slot]) = (r.x as f32, r.y as f32, r.z as f32);
                 entry[slot] = Entry { bead: b, offset };
+                slot += 1;
+            }
+        });
+    }
+}
+
+/// Calls `visit(real, shift)` for each cell of the extended grid in memory
+/// order (x fastest): the real cell it copies and the image shift of the
+/// copy. (Loops, not an iterator: an iterator kept the shift in its state
+/// on the stack, and reloading it stalled every cell.)
+#[inline(always)]
+fn for_each_extended_cell([mx, my, mz]: [usize; 3], mut visit: impl FnMut(usize, [i8; 3])) {
+    for ez in 0..=mz as isize {
+        let (rz, gz) = periodic(ez, mz);
+        for ey in -1..=my as isize {
+            let (ry, gy) = periodic(ey, my);
+            for ex in -1..=mx as isize {
+                let (rx, gx) = periodic(ex, mx);
+                visit((rz * my + ry) * mx + rx, [gx, gy, gz]);
             }
         }
     }
+}
 
-    /// Copies the last cell of each row before the row (shift −1) and the
-    /// first after it (shift +1).
-    fn copy_ghosts(&mut self) {
-        let ext = self.dims[0] + 2;
-        // Plain slices, made once: cells hold about two beads.
-        let (x, y, z) = (&mut self.x[..], &mut self.y[..], &mut self.z[..]);
-        let (entry, shift_x) = (&mut self.entry[..], &mut self.shift_x[..]);
-        for row in self.start.windows(ext + 1).step_by(ext) {
-            let (first, last) = (row[1]..row[2], row[ext - 2]..row[ext - 1]);
-            for (from, to, shift) in [(last, row[0], -1i8), (first, row[ext - 1], 1)] {
-                for (from, to) in (from.start as usize..from.end as usize).zip(to as usize..) {
-                    (x[to], y[to], z[to]) = (x[from], y[from], z[from]);
-                    shift_x[to] = f64::from(shift);
-                    let Entry { bead, offset } = entry[from];
-                    // The biased x byte stays within 7..=73: no carry.
-                    let offset = offset.wrapping_add_signed(-i32::from(shift));
-                    entry[to] = Entry { bead, offset };
-                }
-            }
-        }
+/// Cell `c ∈ [−1, m]` along an axis of `m` cells as a real cell and the
+/// image shift (−1, 0, +1) of the copy.
+fn periodic(c: isize, m: usize) -> (usize, i8) {
+    if c < 0 {
+        ((c + m as isize) as usize, -1)
+    } else if c as usize >= m {
+        (c as usize - m, 1)
+    } else {
+        (c as usize, 0)
     }
 }
 

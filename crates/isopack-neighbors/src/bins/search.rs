@@ -1,18 +1,24 @@
-//! The pair search over the linked cells: a half stencil of x-row strips,
-//! each home bead tested against a strip a group of lanes at a time.
+//! The pair search over the linked cells: the half stencil of a home cell
+//! as five strips of consecutive entries, cut into chunks of eight and
+//! tested two chunks (16 f32 lanes) at a time against each home bead of the
+//! cell; then the conversion of the kept candidates to pairs, with an f64
+//! re-test of those the f32 test could not decide.
+
+use std::ops::Range;
 
 use glam::DVec3;
 
-use super::lanes::{lane_limit, HitWriter, Hits, Home, Probe, Tag, LANES};
+use super::lanes::{Chunk, HitWriter, Hits, Probe, CHUNK, UNSURE};
 use super::{packed, Bins};
 use crate::NeighborPair;
 
-/// The half stencil as strips along x. With cells numbered x fastest, the 13
-/// offsets `o > 0` in (z, y, x) lexicographic order are the whole x-rows
-/// `(oy, oz)` below (3 cells each, adjacent in memory thanks to the ghost
-/// cells) and the single cell `+x` of the home row; with the home cell they
-/// visit every unordered pair of neighbouring cells once.
-const FULL_ROWS: [(i8, i8); 4] = [(-1, 1), (0, 1), (1, 1), (1, 0)];
+/// The half stencil beyond the home row, as the (y, z) offsets of x-rows
+/// of three cells (cx − 1 … cx + 1, adjacent in memory). With the home
+/// cell and its +x neighbour (the forward strip) they are the 13 cell
+/// offsets after (0, 0, 0) in (z, y, x) order: every unordered pair of
+/// neighbouring cells once, and every entry of these strips lies after
+/// the home cell's entries in memory.
+const FULL_ROWS: [(isize, isize); 4] = [(-1, 1), (0, 1), (1, 1), (1, 0)];
 
 /// Per-thread scratch and output of the pair search.
 #[derive(Debug, Default, Clone)]
@@ -23,32 +29,6 @@ pub(crate) struct SearchScratch {
     pub(crate) pairs: Vec<NeighborPair>,
 }
 
-/// A run of sorted entries seen through one shift along y and z (the shift
-/// along x is each entry's own, non-zero for ghost copies).
-#[derive(Clone, Copy)]
-pub(super) struct Strip {
-    pub(super) start: u32,
-    pub(super) end: u32,
-    pub(super) shift_yz: [f64; 2],
-    /// The shift in cells (x, y, z, pad), packed.
-    pub(super) cells: u32,
-    /// Whether any entry is seen through a non-zero shift: `shift_yz`, or
-    /// a ghost copy's shift along x (`ghosts`).
-    shifted: bool,
-}
-
-impl Strip {
-    fn new(start: u32, end: u32, [wy, wz]: [i8; 2], ghosts: bool) -> Self {
-        Strip {
-            start,
-            end,
-            shift_yz: [wy.into(), wz.into()],
-            cells: packed::cells([0, wy, wz, 0]),
-            shifted: ghosts || wy != 0 || wz != 0,
-        }
-    }
-}
-
 impl Bins {
     /// Number of cell layers along z, the unit of work of the search.
     pub(crate) fn z_layers(&self) -> usize {
@@ -56,20 +36,23 @@ impl Bins {
     }
 
     /// Replaces `scratch.pairs` by every pair closer than `range` (centre
-    /// distance, real units) whose first member lies in the z-layers
-    /// `layers`, each once, `i < j`, in no particular order. Over all
-    /// layers this is every pair once. Runs the search compiled for
-    /// AVX-512 (with BMI2 and POPCNT; strips scanned by intrinsics) or
-    /// AVX2 if the CPU has it (checked at run time; the same bits as the
-    /// portable code).
+    /// distance, real units, measured as [`NeighborPair`] says from the
+    /// positions `s` that were binned) whose first-found member lies in the
+    /// z-layers `layers`, each once, `i < j`, in search order. Over all
+    /// layers this is every pair once. Runs the search compiled for AVX-512
+    /// (with BMI2 and POPCNT; groups tested by intrinsics) or AVX2 if the
+    /// CPU has it (checked at run time; the same pairs in the same order as
+    /// the portable code).
     pub(crate) fn search(
         &self,
-        layers: std::ops::Range<usize>,
+        layers: Range<usize>,
+        s: &[DVec3],
         lengths: DVec3,
         range: f64,
         scratch: &mut SearchScratch,
     ) {
         let probe = Probe::new(self, lengths, range);
+        let hits = &mut scratch.hits;
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f")
             && std::arch::is_x86_feature_detected!("bmi2")
@@ -79,8 +62,9 @@ impl Bins {
             // above.
             #[allow(unsafe_code)]
             unsafe {
-                self.search_avx512(layers, &probe, scratch);
+                self.search_avx512(layers, &probe, hits);
             }
+            self.convert(hits, s, lengths, range, &mut scratch.pairs);
             return;
         }
         #[cfg(target_arch = "x86_64")]
@@ -88,15 +72,17 @@ impl Bins {
             // SAFETY: the CPU has AVX2, checked just above.
             #[allow(unsafe_code)]
             unsafe {
-                self.search_avx2(layers, &probe, scratch);
+                self.search_avx2(layers, &probe, hits);
             }
+            self.convert(hits, s, lengths, range, &mut scratch.pairs);
             return;
         }
-        self.search_layers(layers, &probe, scratch);
+        self.search_layers(layers, &probe, hits);
+        self.convert(hits, s, lengths, range, &mut scratch.pairs);
     }
 
-    /// [`Bins::search_layers`] compiled for AVX-512, its strips scanned by
-    /// [`avx512::scan`](super::avx512::scan); the same bits.
+    /// [`Bins::search_layers`] compiled for AVX-512, its groups tested by
+    /// [`avx512::test_group`](super::avx512::test_group).
     ///
     /// # Safety
     ///
@@ -104,18 +90,13 @@ impl Bins {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,bmi2,popcnt")]
     #[allow(unsafe_code)]
-    unsafe fn search_avx512(
-        &self,
-        layers: std::ops::Range<usize>,
-        probe: &Probe<false>,
-        scratch: &mut SearchScratch,
-    ) {
-        self.search_layers(layers, &probe.for_avx512(), scratch);
+    unsafe fn search_avx512(&self, layers: Range<usize>, probe: &Probe<false>, hits: &mut Hits) {
+        self.search_layers(layers, &probe.for_avx512(), hits);
     }
 
     /// [`Bins::search_layers`] compiled for AVX2: the same operations in
-    /// the same order on four lanes at a time instead of two, so the same
-    /// bits (Rust never fuses a multiply and an add by itself).
+    /// the same order on eight lanes at a time, so the same bits (Rust
+    /// never fuses a multiply and an add by itself).
     ///
     /// # Safety
     ///
@@ -123,215 +104,157 @@ impl Bins {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[allow(unsafe_code)]
-    unsafe fn search_avx2(
-        &self,
-        layers: std::ops::Range<usize>,
-        probe: &Probe<false>,
-        scratch: &mut SearchScratch,
-    ) {
-        self.search_layers(layers, probe, scratch);
+    unsafe fn search_avx2(&self, layers: Range<usize>, probe: &Probe<false>, hits: &mut Hits) {
+        self.search_layers(layers, probe, hits);
     }
 
-    /// The search over the home cells of `layers`, then the conversion of
-    /// the kept candidates to pairs.
+    /// The kept candidates of the home cells of `layers`, in search order
+    /// (cells x fastest, groups, home beads, lanes).
     #[inline(always)]
     fn search_layers<const AVX512: bool>(
         &self,
-        layers: std::ops::Range<usize>,
-        probe: &Probe<AVX512>,
-        scratch: &mut SearchScratch,
-    ) {
-        let [mx, my, mz] = self.dims;
-        let ext = mx + 2;
-        scratch.hits.len = 0;
-        // The strips' shifts, made once per row of cells, not per cell.
-        let forward = Strip::new(0, 0, [0, 0], false);
-        for cz in layers {
-            for cy in 0..my {
-                let rows = FULL_ROWS.map(|(oy, oz)| {
-                    let (ny, wy) = step(cy, oy, my);
-                    let (nz, wz) = step(cz, oz, mz);
-                    ((nz * my + ny) * ext, Strip::new(0, 0, [wy, wz], false))
-                });
-                let home_row = (cz * my + cy) * ext;
-                for cx in 1..=mx {
-                    let neighbours = (&forward, &rows);
-                    self.search_cell(home_row, cx, neighbours, probe, &mut scratch.hits);
-                }
-            }
-        }
-        self.convert(&scratch.hits, &mut scratch.pairs);
-    }
-
-    /// All pairs with a bead of cell `cx` (extended index) of the row
-    /// starting at `home_row` as first member; `neighbours` are the forward
-    /// strip and the four neighbour rows of the half stencil (row starts,
-    /// strips with their shifts but no extent yet).
-    #[inline(always)]
-    fn search_cell<const AVX512: bool>(
-        &self,
-        home_row: usize,
-        cx: usize,
-        (forward, rows): (&Strip, &[(usize, Strip); 4]),
+        layers: Range<usize>,
         probe: &Probe<AVX512>,
         hits: &mut Hits,
     ) {
-        let home = home_row + cx;
-        let (first, last) = (self.start[home], self.start[home + 1]);
-        if first == last {
+        let (ext_x, layer) = self.strides();
+        let rows = FULL_ROWS.map(|(oy, oz)| oz * layer as isize + oy * ext_x as isize);
+        hits.len = 0;
+        for cz in layers {
+            for cy in 1..=self.dims[1] {
+                let row = cz * layer + cy * ext_x;
+                for cx in 1..=self.dims[0] {
+                    self.search_cell(row + cx, &rows, probe, hits);
+                }
+            }
+        }
+    }
+
+    /// The candidates of the home cell `home` (extended index): its
+    /// forward strip (the home cell and the +x cell) and the four row
+    /// strips centred at `home + rows[k]`, cut into chunks and paired into
+    /// groups, each group loaded once for all home beads of the cell.
+    #[inline(always)]
+    fn search_cell<const AVX512: bool>(
+        &self,
+        home: usize,
+        rows: &[isize; 4],
+        probe: &Probe<AVX512>,
+        hits: &mut Hits,
+    ) {
+        let homes = self.start[home]..self.start[home + 1];
+        if homes.is_empty() {
             return;
         }
-        // Cells cx − 1, cx, cx + 1 of each row; the ghost cells are the
-        // first and the last of a row. Written out: `rows.map` is not
-        // inlined here.
-        let ghosts = cx == 1 || cx == self.dims[0];
-        let strip = |&(row, strip): &(usize, Strip)| Strip {
-            start: self.start[row + cx - 1],
-            end: self.start[row + cx + 2],
-            shifted: strip.shifted || ghosts,
-            ..strip
+        let strip = |offset: isize| {
+            let centre = home.wrapping_add_signed(offset);
+            (self.start[centre - 1], self.start[centre + 2])
         };
         let strips = [
-            strip(&rows[0]),
-            strip(&rows[1]),
-            strip(&rows[2]),
-            strip(&rows[3]),
+            (homes.start, self.start[home + 2]),
+            strip(rows[0]),
+            strip(rows[1]),
+            strip(rows[2]),
+            strip(rows[3]),
         ];
-        let forward = Strip {
-            start: first,
-            end: self.start[home + 2],
-            shifted: cx == self.dims[0],
-            ..*forward
-        };
-        // Each home bead keeps at most every bead of its strips.
-        let per_bead: u32 = std::iter::once(&forward)
-            .chain(&strips)
-            .map(|s| s.end - s.start)
-            .sum();
-        let mut hits = hits.writer(((last - first) * per_bead) as usize);
-        // Home beads two at a time share the loads of the strips.
-        let mut a = first;
-        while a + 2 <= last {
-            let homes = [Home::new(self, a), Home::new(self, a + 1)];
-            self.search_homes(&homes, &forward, &strips, probe, &mut hits);
-            a += 2;
-        }
-        if a < last {
-            let homes = [Home::new(self, a)];
-            self.search_homes(&homes, &forward, &strips, probe, &mut hits);
-        }
-    }
-
-    /// All pairs with one of the home beads `homes` as first member, the
-    /// groups of each strip loaded once for all of them: the forward strip
-    /// (the home cell, then the +x cell: partners after the home bead only,
-    /// so each pair is listed once), then the rows.
-    #[inline(always)]
-    fn search_homes<const K: usize, const AVX512: bool>(
-        &self,
-        homes: &[Home; K],
-        forward: &Strip,
-        strips: &[Strip; 4],
-        probe: &Probe<AVX512>,
-        hits: &mut HitWriter,
-    ) {
-        // Which strips are shifted follows the loop over cells, so the
-        // branches predict well.
-        if forward.shifted {
-            self.scan::<K, true, true, AVX512>(homes, forward, probe, hits);
-        } else {
-            self.scan::<K, true, false, AVX512>(homes, forward, probe, hits);
-        }
-        for strip in strips {
-            if strip.shifted {
-                self.scan::<K, false, true, AVX512>(homes, strip, probe, hits);
-            } else {
-                self.scan::<K, false, false, AVX512>(homes, strip, probe, hits);
-            }
-        }
-    }
-
-    /// Appends the partners of each of `homes` in `strip` to `hits`
-    /// (`FORWARD`: only partners after the home bead; `SHIFTED`: the strip
-    /// is seen through a non-zero shift, see [`Strip`]). At least one group
-    /// of lanes is tested, so a short or empty strip costs no mispredicted
-    /// loop exit. With one cell along an axis a bead may meet its own
-    /// image, at distance ≥ min L > range: not kept. The search compiled
-    /// for AVX-512 runs the same loop written with intrinsics
-    /// ([`avx512::scan`](super::avx512::scan)).
-    #[inline(always)]
-    fn scan<const K: usize, const FORWARD: bool, const SHIFTED: bool, const AVX512: bool>(
-        &self,
-        homes: &[Home; K],
-        strip: &Strip,
-        probe: &Probe<AVX512>,
-        hits: &mut HitWriter,
-    ) {
-        #[cfg(target_arch = "x86_64")]
-        if AVX512 {
-            // SAFETY: a `Probe<true>` is made only by the search compiled
-            // for AVX-512, which runs after checking that the CPU has
-            // AVX-512F, BMI2 and POPCNT.
-            #[allow(unsafe_code)]
-            unsafe {
-                super::avx512::scan::<FORWARD, SHIFTED, K, AVX512>(probe, homes, strip, hits);
-            }
-            return;
-        }
-        let mut first = strip.start;
-        loop {
-            let limit = lane_limit(strip.end.saturating_sub(first) as usize);
-            let group = probe.group::<SHIFTED>(first as usize);
-            for home in homes {
-                let mut mask = probe.close_lanes::<SHIFTED>(home, &group, strip.shift_yz) & limit;
-                if FORWARD {
-                    // Lanes up to the home bead's own.
-                    let skip = (home.index + 1).saturating_sub(first).min(LANES as u32);
-                    mask &= usize::MAX << skip;
+        // Each home bead keeps at most every entry of its strips.
+        let candidates: u32 = strips.iter().map(|(start, end)| end - start).sum();
+        let mut hits = hits.writer((homes.len() as u32 * candidates) as usize);
+        let mut pending: Option<Chunk> = None;
+        for (mut start, end) in strips {
+            while start < end {
+                let chunk = Chunk {
+                    start,
+                    len: (end - start).min(CHUNK as u32),
+                };
+                match pending.take() {
+                    None => pending = Some(chunk),
+                    Some(low) => test_group(probe, [low, chunk], homes.clone(), &mut hits),
                 }
-                let tag = Tag::new(home.bead, packed::from_home(strip.cells, home.offset));
-                hits.push_lanes(first, mask, tag);
+                start += CHUNK as u32;
             }
-            first += LANES as u32;
-            if first >= strip.end {
-                break;
-            }
+        }
+        if let Some(low) = pending {
+            let empty = Chunk { len: 0, ..low };
+            test_group(probe, [low, empty], homes, &mut hits);
         }
     }
 
-    /// The half-list entries of the kept candidates: in input coordinates
-    /// `s = p + ⌊s⌋` the image is the strip shift plus the ghost's x shift
-    /// plus `⌊s_a⌋ − ⌊s_b⌋` (the entries' offsets; the home bead's part is
-    /// in the tag), negated if the pair is stored the other way round. Branch-free: which bead has the lower
-    /// index is a coin toss, a branch on it mispredicts half the time.
-    fn convert(&self, hits: &Hits, pairs: &mut Vec<NeighborPair>) {
+    /// The half-list entries of the kept candidates: the image is the
+    /// home entry's offset minus the partner's (see [`packed::image`]),
+    /// negated if the pair is stored the other way round (branch-free:
+    /// which bead has the lower index is a coin toss). A candidate flagged
+    /// [`UNSURE`] is kept only if the f64 test says so: written as a
+    /// stand-in `i = j` (no pair has that) and removed after, so that the
+    /// pairs are written by one sized `extend` (per pair, not through the
+    /// stack: a filtering loop assembled each image byte by byte and
+    /// stalled on reloading it).
+    fn convert(
+        &self,
+        hits: &Hits,
+        s: &[DVec3],
+        lengths: DVec3,
+        range: f64,
+        pairs: &mut Vec<NeighborPair>,
+    ) {
         let n = hits.len;
-        let (partner, tag) = (&hits.partner[..n], &hits.tag[..n]);
+        let (partner, home) = (&hits.partner[..n], &hits.home[..n]);
         let entry = &self.entry[..];
+        let mut rejected = false;
         pairs.clear();
-        pairs.extend(partner.iter().zip(tag).map(|(&partner, tag)| {
-            let ((i, from_home), to) = (tag.get(), entry[partner as usize]);
-            let j = to.bead;
+        pairs.extend(partner.iter().zip(home).map(|(&partner, &home)| {
+            let (a, b) = (entry[home as usize], entry[(partner & !UNSURE) as usize]);
+            let (i, j) = (a.bead.min(b.bead), a.bead.max(b.bead));
+            let image = packed::image(a.offset, b.offset, a.bead > b.bead);
+            let out = partner & UNSURE != 0 && !within_range(s, lengths, range, i, j, image);
+            rejected |= out;
             NeighborPair {
-                i: i.min(j),
-                j: i.max(j),
-                image: packed::image(from_home, to.offset, i > j),
+                i,
+                j: if out { i } else { j },
+                image,
             }
         }));
+        if rejected {
+            pairs.retain(|pair| pair.i != pair.j);
+        }
     }
 }
 
-/// Neighbour of cell `c` at `offset` along an axis of `m` cells, and the
-/// image shift (−1, 0, +1) that brings it next to `c`.
-fn step(c: usize, offset: i8, m: usize) -> (usize, i8) {
-    let n = c as isize + offset as isize;
-    if n < 0 {
-        ((n + m as isize) as usize, -1)
-    } else if n as usize >= m {
-        (n as usize - m, 1)
-    } else {
-        (n as usize, 0)
+/// Tests the group of chunks `chunks` against each home entry of `homes`
+/// (the AVX-512 build with its intrinsics).
+#[inline(always)]
+fn test_group<const AVX512: bool>(
+    probe: &Probe<AVX512>,
+    chunks: [Chunk; 2],
+    homes: Range<u32>,
+    hits: &mut HitWriter,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX512 {
+        // SAFETY: a `Probe<true>` is made only by the search compiled for
+        // AVX-512, which runs after checking that the CPU has AVX-512F,
+        // BMI2 and POPCNT.
+        #[allow(unsafe_code)]
+        unsafe {
+            super::avx512::test_group(probe, chunks, homes, hits);
+        }
+        return;
     }
+    let group = probe.group(chunks);
+    for home in homes {
+        let (keep, unsure) = probe.close_lanes(&group, home);
+        hits.push_lanes(&group, keep, unsure, home);
+    }
+}
+
+/// The f64 test of a pair the f32 test left undecided: its separation
+/// `L·((s_j − s_i) + image)` computed as `Cell::separation` does (the
+/// image is the nearest one), squared as `(x² + y²) + z²`, below `range²`.
+#[cold]
+fn within_range(s: &[DVec3], lengths: DVec3, range: f64, i: u32, j: u32, image: [i8; 3]) -> bool {
+    let image = NeighborPair { i, j, image }.image_shift();
+    let d = s[j as usize] - s[i as usize] + image;
+    (lengths * d).length_squared() < range * range
 }
 
 #[cfg(test)]
@@ -367,8 +290,14 @@ mod tests {
     }
 
     /// The pairs found by one code path, as sorted `(i, j, image)`.
-    fn found(bins: &Bins, lengths: DVec3, range: f64, path: &str) -> Vec<(u32, u32, [i8; 3])> {
-        let mut found: Vec<_> = in_search_order(bins, lengths, range, path)
+    fn found(
+        bins: &Bins,
+        s: &[DVec3],
+        lengths: DVec3,
+        range: f64,
+        path: &str,
+    ) -> Vec<(u32, u32, [i8; 3])> {
+        let mut found: Vec<_> = in_search_order(bins, s, lengths, range, path)
             .iter()
             .map(|p| (p.i, p.j, p.image))
             .collect();
@@ -377,20 +306,27 @@ mod tests {
     }
 
     /// The pairs found by one code path, in the order it found them.
-    fn in_search_order(bins: &Bins, lengths: DVec3, range: f64, path: &str) -> Vec<NeighborPair> {
+    fn in_search_order(
+        bins: &Bins,
+        s: &[DVec3],
+        lengths: DVec3,
+        range: f64,
+        path: &str,
+    ) -> Vec<NeighborPair> {
         let mut scratch = SearchScratch::default();
         let probe = Probe::new(bins, lengths, range);
-        let layers = 0..bins.z_layers();
+        let (layers, hits) = (0..bins.z_layers(), &mut scratch.hits);
         match path {
             // SAFETY (both): `paths` lists a path only if the CPU has it.
             #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
-            "avx2" => unsafe { bins.search_avx2(layers, &probe, &mut scratch) },
+            "avx2" => unsafe { bins.search_avx2(layers, &probe, hits) },
             #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
-            "avx512" => unsafe { bins.search_avx512(layers, &probe, &mut scratch) },
-            _ => bins.search_layers(layers, &probe, &mut scratch),
+            "avx512" => unsafe { bins.search_avx512(layers, &probe, hits) },
+            _ => bins.search_layers(layers, &probe, hits),
         }
+        bins.convert(&scratch.hits, s, lengths, range, &mut scratch.pairs);
         scratch.pairs
     }
 
@@ -433,7 +369,7 @@ mod tests {
             let mut bins = Bins::default();
             bins.bin(lengths, width, &s).expect("in range");
             for path in paths() {
-                let found = found(&bins, lengths, range, path);
+                let found = found(&bins, &s, lengths, range, path);
                 assert_eq!(found, expected, "cell width {width}, {path}");
             }
         }
@@ -475,7 +411,7 @@ mod tests {
             bins.bin(lengths, range, &s).expect("in range");
             for path in paths() {
                 assert_eq!(
-                    found(&bins, lengths, range, path),
+                    found(&bins, &s, lengths, range, path),
                     expected,
                     "box {k}, {path}"
                 );
@@ -495,11 +431,11 @@ mod tests {
             .collect();
         let mut bins = Bins::default();
         bins.bin(lengths, range, &s).expect("in range");
-        let portable = in_search_order(&bins, lengths, range, "portable");
+        let portable = in_search_order(&bins, &s, lengths, range, "portable");
         assert!(portable.len() > 500, "the test needs pairs");
         for path in paths() {
             assert_eq!(
-                in_search_order(&bins, lengths, range, path),
+                in_search_order(&bins, &s, lengths, range, path),
                 portable,
                 "{path}"
             );

@@ -4,7 +4,7 @@ use isopack_core::{fcc, Cell, DVec3};
 use isopack_neighbors::{NeighborPair, VerletList};
 use proptest::prelude::*;
 
-use crate::support::{brute_force, random_positions, systems};
+use crate::support::{brute_force, random_positions, sorted, systems};
 
 fn built(cell: &Cell, s: &[DVec3], cutoff: f64, skin: f64) -> VerletList {
     let mut list = VerletList::new(cutoff, skin).expect("valid parameters");
@@ -35,7 +35,7 @@ proptest! {
     fn list_equals_brute_force(sys in systems()) {
         let list = built(&sys.cell, &sys.s, sys.cutoff, sys.skin);
         let reference = brute_force(&sys.cell, &sys.s, sys.cutoff + sys.skin);
-        prop_assert_eq!(list.pairs(), reference.as_slice());
+        prop_assert_eq!(sorted(list.pairs()), reference);
         assert_rows_consistent(&list, sys.s.len());
     }
 
@@ -77,7 +77,7 @@ proptest! {
             .map(|(k, &s)| if k % 2 == 0 { s + shift } else { s })
             .collect();
         let unwrapped = built(&sys.cell, &moved, sys.cutoff, sys.skin);
-        let ids = |l: &VerletList| l.pairs().iter().map(|p| (p.i, p.j)).collect::<Vec<_>>();
+        let ids = |l: &VerletList| sorted(l.pairs()).iter().map(|p| (p.i, p.j)).collect::<Vec<_>>();
         prop_assert_eq!(ids(&unwrapped), ids(&wrapped));
         for p in unwrapped.pairs() {
             let (i, j) = (p.i as usize, p.j as usize);
@@ -85,6 +85,34 @@ proptest! {
             let expected = sys.cell.separation(sys.s[i], sys.s[j]);
             prop_assert!((r - expected).length() < 1e-9 * sys.cell.lengths().max_element());
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Pairs a few f32 roundings from the range, anywhere in boxes from a
+    /// few diameters to 10⁵ long, in every direction: the f32 test with its
+    /// f64 re-test decides each exactly as the f64 brute force does.
+    #[test]
+    fn pairs_at_the_range_are_decided_in_f64(
+        long in 2.3f64..1e5,
+        seed in any::<u64>(),
+        offsets in prop::collection::vec((-64i32..64, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), 1..40),
+    ) {
+        let cell = Cell::new(DVec3::new(2.3, 3.0, long)).expect("box");
+        let range = 1.1;
+        let mut s = random_positions(&cell, 2, range, seed);
+        for (ulps, u, v, w) in offsets {
+            // A partner of the last bead at range·(1 + ulps·2⁻²⁴), in a
+            // random direction.
+            let dir = DVec3::new(u - 0.5, v - 0.5, w - 0.5).normalize_or(DVec3::X);
+            let distance = range * (1.0 + f64::from(ulps) * 2f64.powi(-24));
+            let anchor = s[s.len() - 1];
+            s.push(isopack_core::Cell::wrap(anchor + cell.to_frac(dir * distance)));
+        }
+        let list = built(&cell, &s, 1.0, 0.1);
+        prop_assert_eq!(sorted(list.pairs()), brute_force(&cell, &s, range));
     }
 }
 
@@ -137,7 +165,7 @@ fn beads_on_every_cell_face_match_brute_force() {
         }
     }
     let list = built(&cell, &s, 1.0, 0.1);
-    assert_eq!(list.pairs(), brute_force(&cell, &s, 1.1).as_slice());
+    assert_eq!(sorted(list.pairs()), brute_force(&cell, &s, 1.1));
 }
 
 #[test]
@@ -153,5 +181,5 @@ fn dilute_large_box_matches_brute_force() {
     let list = built(&cell, &s_close, 1.0, 0.1);
     let reference = brute_force(&cell, &s_close, 1.1);
     assert!(reference.len() >= 100);
-    assert_eq!(list.pairs(), reference.as_slice());
+    assert_eq!(sorted(list.pairs()), reference);
 }

@@ -36,6 +36,23 @@ fn too_small_box_names_the_axis() {
 }
 
 #[test]
+fn too_long_box_names_the_axis() {
+    // Beyond 2²⁰ ranges the f32 test could not resolve the range.
+    let mut list = VerletList::new(1.0, 0.1).expect("valid");
+    let long = 1.1 * 2f64.powi(20) * 1.01;
+    let cell = Cell::new(DVec3::new(5.0, 5.0, long)).expect("box");
+    let err = list
+        .build(&cell, &[DVec3::ZERO, DVec3::splat(0.5)])
+        .expect_err("too long");
+    assert!(
+        matches!(err, NeighborError::BoxTooLarge { axis: 3, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("L3"));
+    assert!(!list.is_valid(&cell, &[DVec3::ZERO, DVec3::splat(0.5)]));
+}
+
+#[test]
 fn bad_position_names_the_bead_and_invalidates_the_list() {
     let cell = Cell::cubic(5.0).expect("cube");
     let mut list = VerletList::new(1.0, 0.1).expect("valid");

@@ -25,7 +25,8 @@ proptest! {
             if i < j { (i, j, p.image) } else { (j, i, p.image.map(|x| -x)) }
         }).collect();
         mapped.sort_unstable();
-        let original: Vec<_> = before.pairs().iter().map(|p| (p.i, p.j, p.image)).collect();
+        let mut original: Vec<_> = before.pairs().iter().map(|p| (p.i, p.j, p.image)).collect();
+        original.sort_unstable();
         prop_assert_eq!(mapped, original);
         for (new, &old) in perm.iter().enumerate() {
             prop_assert_eq!(inverse[old as usize] as usize, new);

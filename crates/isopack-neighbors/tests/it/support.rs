@@ -29,6 +29,14 @@ pub fn brute_force(cell: &Cell, s: &[DVec3], range: f64) -> Vec<NeighborPair> {
     pairs
 }
 
+/// The pairs of a list sorted by `(i, j)`: the list keeps its rows in
+/// search order, the reference is sorted.
+pub fn sorted(pairs: &[NeighborPair]) -> Vec<NeighborPair> {
+    let mut pairs = pairs.to_vec();
+    pairs.sort_unstable_by_key(|p| (p.i, p.j));
+    pairs
+}
+
 /// A random test system: box, fractional positions, cutoff and skin.
 #[derive(Debug, Clone)]
 pub struct System {
