@@ -7,8 +7,12 @@ use glam::DVec3;
 /// [`VerletList::build`](crate::VerletList::build) (or as moved since, without
 /// re-wrapping), so the force loop needs no minimum-image rounding.
 /// Computing `s[j] - s[i] + pair.image_shift()` in that order reproduces the
-/// build's own arithmetic bit for bit.
+/// build's own arithmetic bit for bit: the list holds the pairs for which
+/// `|L·((s_j − s_i) + image)|²`, so computed and squared as `(x² + y²) + z²`,
+/// is below `(cutoff + skin)²`. Laid out as C does (`i`, `j`, `image`, one
+/// byte of padding: 12 bytes), so the build can write pairs as words.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C)]
 pub struct NeighborPair {
     /// Lower bead index.
     pub i: u32,

@@ -61,8 +61,10 @@ pub struct VerletList {
     /// Search buffers and found pairs of each slab of z-layers.
     slabs: Vec<SearchScratch>,
     parallel: bool,
-    /// Scratch of the sort: the next free slot of each row.
-    next_slot: Vec<u32>,
+    /// Scratch of the sort: the pairs of all slabs in one run (when there
+    /// are several) and the pair indices in row order.
+    joined: Vec<NeighborPair>,
+    by_row: Vec<u32>,
 }
 
 impl VerletList {
@@ -87,7 +89,8 @@ impl VerletList {
             bins: Bins::default(),
             slabs: Vec::new(),
             parallel: false,
-            next_slot: Vec::new(),
+            joined: Vec::new(),
+            by_row: Vec::new(),
         })
     }
 
@@ -166,9 +169,23 @@ impl VerletList {
     /// The pairs of all slabs sorted into CSR rows (see
     /// [`counting`](crate::counting)).
     fn sort_into_rows(&mut self, n: usize) {
-        let found = self.slabs.iter().map(|slab| slab.pairs.as_slice());
-        let (rows, next) = (&mut self.row_offsets, &mut self.next_slot);
-        sort_into_rows(found, n, rows, next, &mut self.pairs);
+        let found: &[NeighborPair] = match self.slabs.as_slice() {
+            [slab] => &slab.pairs,
+            slabs => {
+                self.joined.clear();
+                for slab in slabs {
+                    self.joined.extend_from_slice(&slab.pairs);
+                }
+                &self.joined
+            }
+        };
+        sort_into_rows(
+            found,
+            n,
+            &mut self.row_offsets,
+            &mut self.by_row,
+            &mut self.pairs,
+        );
     }
 
     /// Runs the pair search of later builds in parallel on the current rayon

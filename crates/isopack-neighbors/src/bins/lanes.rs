@@ -55,10 +55,12 @@ pub(super) struct Chunk {
 /// re-tested in f64.
 ///
 /// The bound, per axis of length L: a stored coordinate is `L·(p + g)`,
-/// `p ∈ [0,1)`, `g ∈ {−1,0,1}`, so within 2L of 0, computed in f64 and
-/// rounded once to f32 (relative error u = 2⁻²⁴); their difference is
-/// rounded once more. For a candidate within the range `r`, its f32
-/// difference is thus within `δ_α ≈ u·(4L + r)` of the f64 separation
+/// `p ∈ [0,1)`, `g ∈ {−1,0,1}`, so within 2L of 0: a real bead's computed
+/// in f64 and rounded once to f32 (relative error u = 2⁻²⁴, at most uL),
+/// a ghost copy's perhaps as a real one plus ±L in f32 (at most
+/// uL + uL + 2uL); their difference is rounded once more. For a candidate
+/// within the range `r`, its f32 difference is thus within
+/// `δ_α ≈ u·(5L + r)` of the f64 separation
 /// (itself within 1e-12·L of the exact one, from |s| ≤ 32). The vector
 /// error `δ = |δ_α|` moves the distance by at most δ; the f32 sum of
 /// squares adds at most 3u relative (counted 8u here).
@@ -71,7 +73,7 @@ pub(super) struct Thresholds {
 impl Thresholds {
     pub(super) fn new(lengths: DVec3, range: f64) -> Self {
         const U: f64 = 1.0 / (1u64 << 24) as f64;
-        let axis = |l: f64| 1.01 * U * (4.0 * l + range + 1.0) + 1e-12 * l;
+        let axis = |l: f64| 1.01 * U * (6.0 * l + range + 1.0) + 1e-12 * l;
         let delta = DVec3::from_array(lengths.to_array().map(axis)).length();
         let keep = (range + delta).powi(2) * (1.0 + 8.0 * U);
         let sure = (range - delta).max(0.0).powi(2) * (1.0 - 8.0 * U);

@@ -1,3 +1,5 @@
+use std::ops::Range;
+
 use glam::DVec3;
 
 use crate::NeighborError;
@@ -60,8 +62,10 @@ pub(crate) struct Bins {
 }
 
 /// What the pair list needs of a sorted entry besides its position: one
-/// load per partner in the conversion of hits to pairs.
+/// load per partner in the conversion of hits to pairs (one 64-bit gather
+/// lane in the AVX-512 conversion: `bead` in the low half).
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
 struct Entry {
     /// Input index of the bead.
     bead: u32,
@@ -163,7 +167,12 @@ impl Bins {
 
     /// Writes the entries of every extended cell, each a copy of its real
     /// cell's beads (in index order) seen through the cell's shift;
-    /// `all_wrapped` if every position is in [0,1)³ already.
+    /// `all_wrapped` if every position is in [0,1)³ already. The x-rows
+    /// of real cells, with their two x-ghost cells, are written from `s`;
+    /// the y-ghost rows of each layer and then the z-ghost layer are
+    /// contiguous runs of entries already written, copied with one
+    /// coordinate shifted by a box length (in f32: two more roundings,
+    /// which the f32 test's bound counts).
     fn place_entries(&mut self, lengths: DVec3, s: &[DVec3], total: usize, all_wrapped: bool) {
         for column in [&mut self.x, &mut self.y, &mut self.z] {
             // Every slot below `total` is written below: only the padding
@@ -172,31 +181,123 @@ impl Bins {
             column[total..].fill(f32::NAN);
         }
         self.entry.resize(total, Entry::default());
-        // Plain slices, so the column pointers stay in registers.
-        let (x, y, z) = (&mut self.x[..], &mut self.y[..], &mut self.z[..]);
-        let (entry, order, first) = (&mut self.entry[..], &self.order[..], &self.first[..]);
-        let mut slot = 0;
-        for_each_extended_cell(self.dims, |real, shift| {
-            let g = DVec3::from_array(shift.map(f64::from));
-            let ghost_offset = packed::ghost_offset(shift);
-            for &b in &order[first[real] as usize..first[real + 1] as usize] {
-                let si = s[b as usize];
-                // `all_wrapped` is the same for every bead: the usual case
-                // skips the test.
-                let (p, offset) = if all_wrapped || is_wrapped(si) {
-                    (si, ghost_offset)
-                } else {
-                    let (p, floor) = wrap(si);
-                    let [gx, gy, gz] = shift;
-                    let offset = [floor[0] - gx, floor[1] - gy, floor[2] - gz, 0];
-                    (p, packed::offset(offset))
-                };
-                let r = lengths * (p + g);
-                (x[slot], y[slot], z[slot]) = (r.x as f32, r.y as f32, r.z as f32);
-                entry[slot] = Entry { bead: b, offset };
-                slot += 1;
+        let [mx, my, mz] = self.dims;
+        let (ext_x, layer) = self.strides();
+        for cz in 0..mz {
+            for cy in 0..my {
+                self.place_row(
+                    lengths,
+                    s,
+                    cz * layer + (cy + 1) * ext_x,
+                    (cz * my + cy) * mx,
+                    all_wrapped,
+                );
             }
-        });
+            // Row −1 is row my − 1 seen through −L_y, row my is row 0
+            // through +L_y.
+            let row = |ey: usize| cz * layer + ey * ext_x;
+            self.copy_block(lengths, row(my)..row(my) + ext_x, row(0), 1, -1);
+            self.copy_block(lengths, row(1)..row(1) + ext_x, row(my + 1), 1, 1);
+        }
+        // Layer mz is layer 0 through +L_z.
+        self.copy_block(lengths, 0..layer, mz * layer, 2, 1);
+    }
+
+    /// Writes the real cells of the x-row whose ghost cell −1 is extended
+    /// cell `row` and whose first real cell is `first_real`, and its two
+    /// ghost cells, from the positions `s`.
+    fn place_row(
+        &mut self,
+        lengths: DVec3,
+        s: &[DVec3],
+        row: usize,
+        first_real: usize,
+        all_wrapped: bool,
+    ) {
+        let mx = self.dims[0];
+        let beads = |real: usize| self.first[real] as usize..self.first[real + 1] as usize;
+        let (first, last) = (beads(first_real).start, beads(first_real + mx - 1));
+        let slot = |cell: usize| self.start[cell] as usize;
+        // Ghost −1 (the last real cell through −L_x), the real cells, ghost
+        // +1 (the first real cell through +L_x).
+        let runs = [
+            (last.clone(), slot(row), -1),
+            (first..last.end, slot(row + 1), 0),
+            (beads(first_real), slot(row + mx + 1), 1),
+        ];
+        for (beads, to, gx) in runs {
+            self.place_beads(lengths, s, beads, to, [gx, 0, 0], all_wrapped);
+        }
+    }
+
+    /// Writes the beads `order[beads]` from slot `to` on, seen through the
+    /// shift `shift`.
+    #[inline(always)]
+    fn place_beads(
+        &mut self,
+        lengths: DVec3,
+        s: &[DVec3],
+        beads: Range<usize>,
+        to: usize,
+        shift: [i8; 3],
+        all_wrapped: bool,
+    ) {
+        let g = DVec3::from_array(shift.map(f64::from));
+        let ghost_offset = packed::ghost_offset(shift);
+        let order = &self.order[beads];
+        // Plain slices of one length, so one bounds check serves a bead.
+        let end = to + order.len();
+        let (x, y, z) = (
+            &mut self.x[to..end],
+            &mut self.y[to..end],
+            &mut self.z[to..end],
+        );
+        let entry = &mut self.entry[to..end];
+        for (k, &b) in order.iter().enumerate() {
+            let si = s[b as usize];
+            // `all_wrapped` is the same for every bead: the usual case skips
+            // the test.
+            let (p, offset) = if all_wrapped || is_wrapped(si) {
+                (si, ghost_offset)
+            } else {
+                let (p, floor) = wrap(si);
+                let [gx, gy, gz] = shift;
+                let offset = [floor[0] - gx, floor[1] - gy, floor[2] - gz, 0];
+                (p, packed::offset(offset))
+            };
+            let r = lengths * (p + g);
+            (x[k], y[k], z[k]) = (r.x as f32, r.y as f32, r.z as f32);
+            entry[k] = Entry { bead: b, offset };
+        }
+    }
+
+    /// Copies the entries of the extended cells `cells` to those from cell
+    /// `to` on (the same real cells), seen through a further shift `g`
+    /// along `axis`.
+    fn copy_block(&mut self, lengths: DVec3, cells: Range<usize>, to: usize, axis: usize, g: i8) {
+        let from = self.start[cells.start] as usize..self.start[cells.end] as usize;
+        let to = self.start[to] as usize;
+        for column in [&mut self.x, &mut self.y, &mut self.z] {
+            column.copy_within(from.clone(), to);
+        }
+        self.entry.copy_within(from.clone(), to);
+        let length = lengths[axis] as f32 * f32::from(g);
+        let column = match axis {
+            0 => &mut self.x,
+            1 => &mut self.y,
+            _ => &mut self.z,
+        };
+        for c in &mut column[to..to + from.len()] {
+            *c += length;
+        }
+        let mut shift = [0i8; 3];
+        shift[axis] = g;
+        let (plus, minus) = (packed::ghost_offset(shift), packed::ghost_offset([0; 3]));
+        for e in &mut self.entry[to..to + from.len()] {
+            // Each byte stays within 7..=73: modulo 2³² this is the
+            // bytewise sum.
+            e.offset = e.offset.wrapping_add(plus).wrapping_sub(minus);
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use std::ops::Range;
 use glam::DVec3;
 
 use super::lanes::{Chunk, HitWriter, Hits, Probe, CHUNK, UNSURE};
-use super::{packed, Bins};
+use super::{packed, Bins, Entry};
 use crate::NeighborPair;
 
 /// The half stencil beyond the home row, as the (y, z) offsets of x-rows
@@ -180,15 +180,10 @@ impl Bins {
         }
     }
 
-    /// The half-list entries of the kept candidates: the image is the
-    /// home entry's offset minus the partner's (see [`packed::image`]),
-    /// negated if the pair is stored the other way round (branch-free:
-    /// which bead has the lower index is a coin toss). A candidate flagged
-    /// [`UNSURE`] is kept only if the f64 test says so: written as a
-    /// stand-in `i = j` (no pair has that) and removed after, so that the
-    /// pairs are written by one sized `extend` (per pair, not through the
-    /// stack: a filtering loop assembled each image byte by byte and
-    /// stalled on reloading it).
+    /// The half-list entries of the kept candidates, in hit order (16 at a
+    /// time by [`avx512::convert`](super::avx512::convert) where the CPU
+    /// has AVX-512, the rest by [`pair_of`]); then the candidates flagged
+    /// [`UNSURE`] that the f64 test rejects are removed.
     fn convert(
         &self,
         hits: &Hits,
@@ -200,23 +195,47 @@ impl Bins {
         let n = hits.len;
         let (partner, home) = (&hits.partner[..n], &hits.home[..n]);
         let entry = &self.entry[..];
-        let mut rejected = false;
         pairs.clear();
-        pairs.extend(partner.iter().zip(home).map(|(&partner, &home)| {
-            let (a, b) = (entry[home as usize], entry[(partner & !UNSURE) as usize]);
-            let (i, j) = (a.bead.min(b.bead), a.bead.max(b.bead));
-            let image = packed::image(a.offset, b.offset, a.bead > b.bead);
-            let out = partner & UNSURE != 0 && !within_range(s, lengths, range, i, j, image);
-            rejected |= out;
-            NeighborPair {
-                i,
-                j: if out { i } else { j },
-                image,
+        pairs.reserve(n);
+        let mut done = 0;
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                done = super::avx512::convert(entry, partner, home, pairs);
             }
-        }));
-        if rejected {
-            pairs.retain(|pair| pair.i != pair.j);
         }
+        let rest = partner[done..].iter().zip(&home[done..]);
+        pairs.extend(rest.map(|(&partner, &home)| pair_of(entry, partner, home)));
+        // One pass over the flags, vectorised; the flagged are rare.
+        if partner.iter().fold(0, |any, p| any | p) & UNSURE != 0 {
+            let mut rejected = false;
+            for (pair, &partner) in pairs.iter_mut().zip(partner) {
+                if partner & UNSURE != 0 && !within_range(s, lengths, range, pair) {
+                    // A stand-in: no pair has i = j.
+                    pair.j = pair.i;
+                    rejected = true;
+                }
+            }
+            if rejected {
+                pairs.retain(|pair| pair.i != pair.j);
+            }
+        }
+    }
+}
+
+/// The pair of a hit: the image is the home entry's offset minus the
+/// partner's (see [`packed::image`]), negated if the pair is stored the
+/// other way round (branch-free: which bead has the lower index is a coin
+/// toss).
+#[inline(always)]
+fn pair_of(entry: &[Entry], partner: u32, home: u32) -> NeighborPair {
+    let (a, b) = (entry[home as usize], entry[(partner & !UNSURE) as usize]);
+    NeighborPair {
+        i: a.bead.min(b.bead),
+        j: a.bead.max(b.bead),
+        image: packed::image(a.offset, b.offset, a.bead > b.bead),
     }
 }
 
@@ -251,9 +270,8 @@ fn test_group<const AVX512: bool>(
 /// `L·((s_j − s_i) + image)` computed as `Cell::separation` does (the
 /// image is the nearest one), squared as `(x² + y²) + z²`, below `range²`.
 #[cold]
-fn within_range(s: &[DVec3], lengths: DVec3, range: f64, i: u32, j: u32, image: [i8; 3]) -> bool {
-    let image = NeighborPair { i, j, image }.image_shift();
-    let d = s[j as usize] - s[i as usize] + image;
+fn within_range(s: &[DVec3], lengths: DVec3, range: f64, pair: &NeighborPair) -> bool {
+    let d = s[pair.j as usize] - s[pair.i as usize] + pair.image_shift();
     (lengths * d).length_squared() < range * range
 }
 
@@ -417,6 +435,43 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The AVX-512 conversion of hits forms the pairs the scalar
+    /// `pair_of` forms, images included (beads left unwrapped, so entry
+    /// offsets vary), in the same order.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn vector_conversion_matches_the_scalar_one() {
+        if !std::arch::is_x86_feature_detected!("avx512f") {
+            return;
+        }
+        let (lengths, range) = (DVec3::new(8.0, 6.6, 9.9), 1.1);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let s: Vec<DVec3> = (0..700)
+            .map(|k| {
+                let p = DVec3::new(rng.random(), rng.random(), rng.random());
+                p + DVec3::new(f64::from(k % 5) - 2.0, f64::from(k % 3) - 1.0, 0.0)
+            })
+            .collect();
+        let mut bins = Bins::default();
+        bins.bin(lengths, range, &s).expect("in range");
+        let mut scratch = SearchScratch::default();
+        let probe = Probe::new(&bins, lengths, range);
+        bins.search_layers(0..bins.z_layers(), &probe, &mut scratch.hits);
+        let hits = &scratch.hits;
+        let (partner, home) = (&hits.partner[..hits.len], &hits.home[..hits.len]);
+        assert!(partner.len() > 1000, "the test needs hits");
+        let scalar: Vec<_> = (partner.iter().zip(home))
+            .map(|(&p, &h)| super::pair_of(&bins.entry, p, h))
+            .collect();
+        let mut vector = Vec::with_capacity(partner.len());
+        // SAFETY: the CPU has AVX-512F, checked above.
+        #[allow(unsafe_code)]
+        let done =
+            unsafe { super::super::avx512::convert(&bins.entry, partner, home, &mut vector) };
+        assert_eq!(done, partner.len() / 16 * 16);
+        assert_eq!(vector, scalar[..done]);
     }
 
     /// The intrinsics scan of the AVX-512 build does what the portable
