@@ -21,7 +21,7 @@ use std::arch::x86_64::{
     __m512i, _mm512_and_si512, _mm512_castsi512_si256, _mm512_cmpgt_epu32_mask,
     _mm512_extracti64x4_epi64, _mm512_i32gather_epi64, _mm512_loadu_si512, _mm512_max_epu32,
     _mm512_min_epu32, _mm512_permutex2var_epi32, _mm512_storeu_si512, _mm512_sub_epi32,
-    _mm512_xor_si512,
+    _mm512_test_epi32_mask, _mm512_xor_si512,
 };
 use std::ops::Range;
 
@@ -128,7 +128,8 @@ const fn interleave() -> [[[i32; 16]; 2]; 3] {
 
 /// Appends to `pairs` the pairs of the first `16·⌊n/16⌋` hits
 /// (`partner[k]`, `home[k]`, sorted indices into `entries`), as
-/// [`pair_of`](super::search) forms them, and returns how many. `pairs`
+/// [`pair_of`](super::search) forms them, and to `unsure` the indices of
+/// those flagged [`UNSURE`]; returns how many hits it converted. `pairs`
 /// must have room for them (the caller reserved `n`).
 ///
 /// # Safety
@@ -141,6 +142,7 @@ pub(super) unsafe fn convert(
     partner: &[u32],
     home: &[u32],
     pairs: &mut Vec<NeighborPair>,
+    unsure: &mut Vec<u32>,
 ) -> usize {
     let blocks = partner.len().min(home.len()) / BLOCK;
     if blocks == 0 || entries.is_empty() {
@@ -185,6 +187,13 @@ pub(super) unsafe fn convert(
                 _mm512_loadu_si512(home.as_ptr().add(at).cast()),
             )
         };
+        let flagged = _mm512_test_epi32_mask(p, _mm512_set1_epi32(UNSURE as i32));
+        if flagged != 0 {
+            // Rare: a hit at the range within the f32 error.
+            (0..BLOCK as u32)
+                .filter(|lane| flagged >> lane & 1 == 1)
+                .for_each(|lane| unsure.push(at as u32 + lane));
+        }
         let (bead_a, from) = entry_of(h);
         let (bead_b, to) = entry_of(_mm512_and_si512(p, index));
         let (i, j) = (

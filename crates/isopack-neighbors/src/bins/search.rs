@@ -27,6 +27,8 @@ pub(crate) struct SearchScratch {
     hits: Hits,
     /// Pairs found, `i < j`, in search order.
     pub(crate) pairs: Vec<NeighborPair>,
+    /// Indices of the hits flagged [`UNSURE`].
+    unsure: Vec<u32>,
 }
 
 impl Bins {
@@ -64,7 +66,7 @@ impl Bins {
             unsafe {
                 self.search_avx512(layers, &probe, hits);
             }
-            self.convert(hits, s, lengths, range, &mut scratch.pairs);
+            self.convert(scratch, s, lengths, range);
             return;
         }
         #[cfg(target_arch = "x86_64")]
@@ -74,11 +76,11 @@ impl Bins {
             unsafe {
                 self.search_avx2(layers, &probe, hits);
             }
-            self.convert(hits, s, lengths, range, &mut scratch.pairs);
+            self.convert(scratch, s, lengths, range);
             return;
         }
         self.search_layers(layers, &probe, hits);
-        self.convert(hits, s, lengths, range, &mut scratch.pairs);
+        self.convert(scratch, s, lengths, range);
     }
 
     /// [`Bins::search_layers`] compiled for AVX-512, its groups tested by
@@ -184,14 +186,13 @@ impl Bins {
     /// time by [`avx512::convert`](super::avx512::convert) where the CPU
     /// has AVX-512, the rest by [`pair_of`]); then the candidates flagged
     /// [`UNSURE`] that the f64 test rejects are removed.
-    fn convert(
-        &self,
-        hits: &Hits,
-        s: &[DVec3],
-        lengths: DVec3,
-        range: f64,
-        pairs: &mut Vec<NeighborPair>,
-    ) {
+    fn convert(&self, scratch: &mut SearchScratch, s: &[DVec3], lengths: DVec3, range: f64) {
+        let SearchScratch {
+            hits,
+            pairs,
+            unsure,
+        } = scratch;
+        unsure.clear();
         let n = hits.len;
         let (partner, home) = (&hits.partner[..n], &hits.home[..n]);
         let entry = &self.entry[..];
@@ -203,24 +204,24 @@ impl Bins {
             // SAFETY: the CPU has AVX-512F, checked just above.
             #[allow(unsafe_code)]
             unsafe {
-                done = super::avx512::convert(entry, partner, home, pairs);
+                done = super::avx512::convert(entry, partner, home, pairs, unsure);
             }
         }
         let rest = partner[done..].iter().zip(&home[done..]);
         pairs.extend(rest.map(|(&partner, &home)| pair_of(entry, partner, home)));
-        // One pass over the flags, vectorised; the flagged are rare.
-        if partner.iter().fold(0, |any, p| any | p) & UNSURE != 0 {
-            let mut rejected = false;
-            for (pair, &partner) in pairs.iter_mut().zip(partner) {
-                if partner & UNSURE != 0 && !within_range(s, lengths, range, pair) {
-                    // A stand-in: no pair has i = j.
-                    pair.j = pair.i;
-                    rejected = true;
-                }
+        let flagged = (done..n).filter(|&k| partner[k] & UNSURE != 0);
+        unsure.extend(flagged.map(|k| k as u32));
+        let mut rejected = false;
+        for &k in unsure.iter() {
+            let pair = &mut pairs[k as usize];
+            if !within_range(s, lengths, range, pair) {
+                // A stand-in: no pair has i = j.
+                pair.j = pair.i;
+                rejected = true;
             }
-            if rejected {
-                pairs.retain(|pair| pair.i != pair.j);
-            }
+        }
+        if rejected {
+            pairs.retain(|pair| pair.i != pair.j);
         }
     }
 }
@@ -344,7 +345,7 @@ mod tests {
             "avx512" => unsafe { bins.search_avx512(layers, &probe, hits) },
             _ => bins.search_layers(layers, &probe, hits),
         }
-        bins.convert(&scratch.hits, s, lengths, range, &mut scratch.pairs);
+        bins.convert(&mut scratch, s, lengths, range);
         scratch.pairs
     }
 
@@ -465,13 +466,18 @@ mod tests {
         let scalar: Vec<_> = (partner.iter().zip(home))
             .map(|(&p, &h)| super::pair_of(&bins.entry, p, h))
             .collect();
-        let mut vector = Vec::with_capacity(partner.len());
+        let (mut vector, mut unsure) = (Vec::with_capacity(partner.len()), Vec::new());
         // SAFETY: the CPU has AVX-512F, checked above.
         #[allow(unsafe_code)]
-        let done =
-            unsafe { super::super::avx512::convert(&bins.entry, partner, home, &mut vector) };
+        let done = unsafe {
+            super::super::avx512::convert(&bins.entry, partner, home, &mut vector, &mut unsure)
+        };
         assert_eq!(done, partner.len() / 16 * 16);
         assert_eq!(vector, scalar[..done]);
+        let flagged: Vec<u32> = (0..done as u32)
+            .filter(|&k| partner[k as usize] & super::UNSURE != 0)
+            .collect();
+        assert_eq!(unsure, flagged);
     }
 
     /// The intrinsics scan of the AVX-512 build does what the portable
