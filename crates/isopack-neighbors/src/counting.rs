@@ -8,7 +8,8 @@
 use crate::NeighborPair;
 
 /// `found` sorted into rows by `i` in `out`, with `rows` the `n + 1` row
-/// starts; `by_row` is scratch.
+/// starts; `by_row` is scratch. Entries with `i = j`, stand-ins for
+/// candidates the search rejected after listing them, are dropped.
 pub(crate) fn sort_into_rows(
     found: &[NeighborPair],
     n: usize,
@@ -21,7 +22,7 @@ pub(crate) fn sort_into_rows(
     // Plain slices, so their pointers stay in registers.
     let counts = &mut rows[..];
     for pair in found {
-        counts[pair.i as usize] += 1;
+        counts[pair.i as usize] += u32::from(pair.i != pair.j);
     }
     // Each start is the end of the rows before; the placement below moves
     // it to the start of the next row, so one pass of shifts restores it.
@@ -30,9 +31,13 @@ pub(crate) fn sort_into_rows(
         total += *count;
         *count = total;
     }
-    by_row.resize(found.len(), 0);
+    by_row.resize(total as usize, 0);
     let by_row = &mut by_row[..];
     for (k, pair) in found.iter().enumerate().rev() {
+        if pair.i == pair.j {
+            // Rare, so the branch predicts well.
+            continue;
+        }
         let end = &mut counts[pair.i as usize];
         *end -= 1;
         // k < found.len() ≤ u32::MAX, checked by the caller.

@@ -25,7 +25,8 @@ const FULL_ROWS: [(isize, isize); 4] = [(-1, 1), (0, 1), (1, 1), (1, 0)];
 pub(crate) struct SearchScratch {
     /// Kept candidates, as sorted indices.
     hits: Hits,
-    /// Pairs found, `i < j`, in search order.
+    /// Pairs found, `i < j`, in search order; `i = j` marks a candidate
+    /// the f64 test rejected.
     pub(crate) pairs: Vec<NeighborPair>,
     /// Indices of the hits flagged [`UNSURE`].
     unsure: Vec<u32>,
@@ -185,7 +186,7 @@ impl Bins {
     /// The half-list entries of the kept candidates, in hit order (16 at a
     /// time by [`avx512::convert`](super::avx512::convert) where the CPU
     /// has AVX-512, the rest by [`pair_of`]); then the candidates flagged
-    /// [`UNSURE`] that the f64 test rejects are removed.
+    /// [`UNSURE`] that the f64 test rejects are marked `i = j`.
     fn convert(&self, scratch: &mut SearchScratch, s: &[DVec3], lengths: DVec3, range: f64) {
         let SearchScratch {
             hits,
@@ -211,17 +212,13 @@ impl Bins {
         pairs.extend(rest.map(|(&partner, &home)| pair_of(entry, partner, home)));
         let flagged = (done..n).filter(|&k| partner[k] & UNSURE != 0);
         unsure.extend(flagged.map(|k| k as u32));
-        let mut rejected = false;
         for &k in unsure.iter() {
             let pair = &mut pairs[k as usize];
             if !within_range(s, lengths, range, pair) {
-                // A stand-in: no pair has i = j.
+                // A stand-in (no pair has i = j), dropped by the sort into
+                // rows.
                 pair.j = pair.i;
-                rejected = true;
             }
-        }
-        if rejected {
-            pairs.retain(|pair| pair.i != pair.j);
         }
     }
 }
@@ -346,6 +343,7 @@ mod tests {
             _ => bins.search_layers(layers, &probe, hits),
         }
         bins.convert(&mut scratch, s, lengths, range);
+        scratch.pairs.retain(|p| p.i != p.j);
         scratch.pairs
     }
 
