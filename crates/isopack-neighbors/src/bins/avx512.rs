@@ -33,7 +33,7 @@ use crate::NeighborPair;
 /// of `homes` to `hits`: the lanes after the home entry (this drops the
 /// home cell's entries up to the home bead; every other strip lies after
 /// the home cell) closer than the `keep` threshold, flagged [`UNSURE`] at
-/// or beyond `sure`. `AVX512` is the probe's marker, true here.
+/// or beyond `sure`. `KERNEL` is the probe's marker, AVX-512 here.
 ///
 /// # Safety
 ///
@@ -41,8 +41,8 @@ use crate::NeighborPair;
 #[target_feature(enable = "avx512f,bmi2,popcnt")]
 #[inline]
 #[allow(unsafe_code)]
-pub(super) unsafe fn test_group<const AVX512: bool>(
-    probe: &Probe<AVX512>,
+pub(super) unsafe fn test_group<const KERNEL: u8>(
+    probe: &Probe<KERNEL>,
     [low, high]: [Chunk; 2],
     homes: Range<u32>,
     hits: &mut HitWriter,

@@ -21,7 +21,7 @@ pub(super) const CHUNK: usize = 8;
 pub(super) const UNSURE: u32 = 1 << 31;
 
 /// For each mask of a chunk, the lanes of its set bits in increasing order.
-static KEPT_LANES: [[u32; CHUNK]; 1 << CHUNK] = kept_lanes();
+pub(super) static KEPT_LANES: [[u32; CHUNK]; 1 << CHUNK] = kept_lanes();
 
 const fn kept_lanes() -> [[u32; CHUNK]; 1 << CHUNK] {
     let mut table = [[0; CHUNK]; 1 << CHUNK];
@@ -201,6 +201,41 @@ impl HitWriter<'_> {
     }
 }
 
+impl HitWriter<'_> {
+    /// [`push_lanes`](Self::push_lanes) of one chunk for the AVX2 test:
+    /// `kept` holds the `count` kept lanes' sorted indices (with [`UNSURE`]
+    /// set where needed) first, in lane order, `home` the home index in
+    /// every lane.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    #[allow(unsafe_code)]
+    pub(super) unsafe fn push_permuted(
+        &mut self,
+        kept: std::arch::x86_64::__m256i,
+        count: u32,
+        home: std::arch::x86_64::__m256i,
+    ) {
+        use std::arch::x86_64::_mm256_storeu_si256;
+        let at = self.written;
+        let (partner, homes) = (
+            slots::<CHUNK>(self.partner, at),
+            slots::<CHUNK>(self.home, at),
+        );
+        // SAFETY: `slots` gives eight `u32` (32 bytes) of each column,
+        // written unaligned.
+        unsafe {
+            _mm256_storeu_si256(partner.as_mut_ptr().cast(), kept);
+            _mm256_storeu_si256(homes.as_mut_ptr().cast(), home);
+        }
+        self.written += count as usize;
+    }
+}
+
 impl Drop for HitWriter<'_> {
     fn drop(&mut self) {
         *self.len = self.written;
@@ -217,18 +252,27 @@ fn slots<const K: usize>(column: &mut [u32], first: usize) -> &mut [u32; K] {
     slots
 }
 
+/// Group test of the portable code.
+pub(super) const PORTABLE: u8 = 0;
+/// Group test written with AVX2 and FMA intrinsics
+/// ([`avx2::test_group`](super::avx2::test_group)).
+pub(super) const AVX2: u8 = 1;
+/// Group test written with AVX-512 intrinsics
+/// ([`avx512::test_group`](super::avx512::test_group)).
+pub(super) const AVX512: u8 = 2;
+
 /// What the distance test needs: the coordinate columns, cut to one
 /// common length so that one bounds check serves all loads of a group,
-/// and the thresholds. `AVX512`: test with the intrinsics of
-/// [`avx512::test_group`](super::avx512::test_group) (only in the search
-/// compiled for AVX-512).
+/// and the thresholds. `KERNEL`: which group test runs ([`PORTABLE`],
+/// [`AVX2`] or [`AVX512`]); a probe for an intrinsics test is made only by
+/// the search compiled for those instructions, after the CPU was checked.
 #[derive(Clone, Copy)]
-pub(super) struct Probe<'a, const AVX512: bool> {
+pub(super) struct Probe<'a, const KERNEL: u8> {
     pub(super) columns: [&'a [f32]; 3],
     pub(super) limits: Thresholds,
 }
 
-impl<'a> Probe<'a, false> {
+impl<'a> Probe<'a, PORTABLE> {
     /// The probe of a search over `bins` for pairs closer than `range` in
     /// a box of `lengths`.
     pub(super) fn new(bins: &'a Bins, lengths: DVec3, range: f64) -> Self {
@@ -243,7 +287,15 @@ impl<'a> Probe<'a, false> {
     /// The same probe testing with AVX-512 intrinsics; for the search
     /// compiled for AVX-512 only.
     #[cfg(target_arch = "x86_64")]
-    pub(super) fn for_avx512(self) -> Probe<'a, true> {
+    pub(super) fn for_avx512(self) -> Probe<'a, AVX512> {
+        let Probe { columns, limits } = self;
+        Probe { columns, limits }
+    }
+
+    /// The same probe testing with AVX2 intrinsics; for the search compiled
+    /// for AVX2 and FMA only.
+    #[cfg(target_arch = "x86_64")]
+    pub(super) fn for_avx2(self) -> Probe<'a, AVX2> {
         let Probe { columns, limits } = self;
         Probe { columns, limits }
     }
@@ -258,7 +310,7 @@ pub(super) struct Group {
     chunks: [Chunk; 2],
 }
 
-impl<const AVX512: bool> Probe<'_, AVX512> {
+impl<const KERNEL: u8> Probe<'_, KERNEL> {
     /// The group of the chunks `low` (lanes 0–7) and `high` (8–15).
     #[inline(always)]
     pub(super) fn group(&self, chunks: [Chunk; 2]) -> Group {

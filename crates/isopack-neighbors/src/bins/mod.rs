@@ -5,6 +5,8 @@ use glam::DVec3;
 use crate::NeighborError;
 
 #[cfg(target_arch = "x86_64")]
+mod avx2;
+#[cfg(target_arch = "x86_64")]
 mod avx512;
 mod lanes;
 mod packed;

@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use glam::DVec3;
 
-use super::lanes::{Chunk, HitWriter, Hits, Probe, CHUNK, UNSURE};
+use super::lanes::{Chunk, HitWriter, Hits, Probe, AVX2, AVX512, CHUNK, PORTABLE, UNSURE};
 use super::{packed, Bins, Entry};
 use crate::NeighborPair;
 
@@ -43,9 +43,9 @@ impl Bins {
     /// positions `s` that were binned) whose first-found member lies in the
     /// z-layers `layers`, each once, `i < j`, in search order. Over all
     /// layers this is every pair once. Runs the search compiled for AVX-512
-    /// (with BMI2 and POPCNT; groups tested by intrinsics) or AVX2 if the
-    /// CPU has it (checked at run time; the same pairs in the same order as
-    /// the portable code).
+    /// (with BMI2 and POPCNT) or AVX2 (with FMA and POPCNT), groups tested
+    /// by intrinsics, if the CPU has them (checked at run time; the same
+    /// pairs in the same order as the portable code).
     pub(crate) fn search(
         &self,
         layers: Range<usize>,
@@ -71,8 +71,11 @@ impl Bins {
             return;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
+        if std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+            && std::arch::is_x86_feature_detected!("popcnt")
+        {
+            // SAFETY: the CPU has AVX2, FMA and POPCNT, checked just above.
             #[allow(unsafe_code)]
             unsafe {
                 self.search_avx2(layers, &probe, hits);
@@ -93,31 +96,30 @@ impl Bins {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,bmi2,popcnt")]
     #[allow(unsafe_code)]
-    unsafe fn search_avx512(&self, layers: Range<usize>, probe: &Probe<false>, hits: &mut Hits) {
+    unsafe fn search_avx512(&self, layers: Range<usize>, probe: &Probe<PORTABLE>, hits: &mut Hits) {
         self.search_layers(layers, &probe.for_avx512(), hits);
     }
 
-    /// [`Bins::search_layers`] compiled for AVX2: the same operations in
-    /// the same order on eight lanes at a time, so the same bits (Rust
-    /// never fuses a multiply and an add by itself).
+    /// [`Bins::search_layers`] compiled for AVX2 and FMA, its groups tested
+    /// by [`avx2::test_group`](super::avx2::test_group).
     ///
     /// # Safety
     ///
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2, FMA and POPCNT.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma,popcnt")]
     #[allow(unsafe_code)]
-    unsafe fn search_avx2(&self, layers: Range<usize>, probe: &Probe<false>, hits: &mut Hits) {
-        self.search_layers(layers, probe, hits);
+    unsafe fn search_avx2(&self, layers: Range<usize>, probe: &Probe<PORTABLE>, hits: &mut Hits) {
+        self.search_layers(layers, &probe.for_avx2(), hits);
     }
 
     /// The kept candidates of the home cells of `layers`, in search order
     /// (cells x fastest, groups, home beads, lanes).
     #[inline(always)]
-    fn search_layers<const AVX512: bool>(
+    fn search_layers<const KERNEL: u8>(
         &self,
         layers: Range<usize>,
-        probe: &Probe<AVX512>,
+        probe: &Probe<KERNEL>,
         hits: &mut Hits,
     ) {
         let (ext_x, layer) = self.strides();
@@ -138,11 +140,11 @@ impl Bins {
     /// strips centred at `home + rows[k]`, cut into chunks and paired into
     /// groups, each group loaded once for all home beads of the cell.
     #[inline(always)]
-    fn search_cell<const AVX512: bool>(
+    fn search_cell<const KERNEL: u8>(
         &self,
         home: usize,
         rows: &[isize; 4],
-        probe: &Probe<AVX512>,
+        probe: &Probe<KERNEL>,
         hits: &mut Hits,
     ) {
         let homes = self.start[home]..self.start[home + 1];
@@ -161,8 +163,11 @@ impl Bins {
             strip(rows[3]),
         ];
         // Each home bead keeps at most every entry of its strips.
-        let candidates: u32 = strips.iter().map(|(start, end)| end - start).sum();
-        let mut hits = hits.writer((homes.len() as u32 * candidates) as usize);
+        let candidates: usize = strips
+            .iter()
+            .map(|(start, end)| (end - start) as usize)
+            .sum();
+        let mut hits = hits.writer(homes.len() * candidates);
         let mut pending: Option<Chunk> = None;
         for (mut start, end) in strips {
             while start < end {
@@ -238,22 +243,33 @@ fn pair_of(entry: &[Entry], partner: u32, home: u32) -> NeighborPair {
 }
 
 /// Tests the group of chunks `chunks` against each home entry of `homes`
-/// (the AVX-512 build with its intrinsics).
+/// (with the intrinsics of the AVX-512 or AVX2 build).
 #[inline(always)]
-fn test_group<const AVX512: bool>(
-    probe: &Probe<AVX512>,
+fn test_group<const KERNEL: u8>(
+    probe: &Probe<KERNEL>,
     chunks: [Chunk; 2],
     homes: Range<u32>,
     hits: &mut HitWriter,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if AVX512 {
-        // SAFETY: a `Probe<true>` is made only by the search compiled for
+    if KERNEL == AVX512 {
+        // SAFETY: a `Probe<AVX512>` is made only by the search compiled for
         // AVX-512, which runs after checking that the CPU has AVX-512F,
         // BMI2 and POPCNT.
         #[allow(unsafe_code)]
         unsafe {
             super::avx512::test_group(probe, chunks, homes, hits);
+        }
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if KERNEL == AVX2 {
+        // SAFETY: a `Probe<AVX2>` is made only by the search compiled for
+        // AVX2, which runs after checking that the CPU has AVX2, FMA and
+        // POPCNT.
+        #[allow(unsafe_code)]
+        unsafe {
+            super::avx2::test_group(probe, chunks, homes, hits);
         }
         return;
     }
@@ -290,7 +306,12 @@ mod tests {
         let mut paths = vec!["portable"];
         #[cfg(target_arch = "x86_64")]
         for (path, present) in [
-            ("avx2", std::arch::is_x86_feature_detected!("avx2")),
+            (
+                "avx2",
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                    && std::arch::is_x86_feature_detected!("popcnt"),
+            ),
             (
                 "avx512",
                 std::arch::is_x86_feature_detected!("avx512f")
