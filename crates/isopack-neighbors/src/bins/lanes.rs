@@ -148,21 +148,33 @@ pub(super) struct HitWriter<'a> {
 }
 
 impl HitWriter<'_> {
-    /// Appends the kept lanes `keep` of `group` found from `home`, those
-    /// of `unsure` flagged. Branch-free: each chunk's lanes are all
-    /// written, the count advances by the number kept.
+    /// Appends the kept lanes of each chunk of `group` found from `home`
+    /// (`masks`: per chunk, the kept lanes and those among them to flag
+    /// [`UNSURE`]). Branch-free but for the rare flags: each chunk's lanes
+    /// are all written, the count advances by the number kept.
     #[inline(always)]
-    pub(super) fn push_lanes(&mut self, group: &Group, keep: u16, unsure: u16, home: u32) {
-        for (half, chunk) in group.chunks.iter().enumerate() {
-            let (keep, unsure) = (
-                (keep >> (CHUNK * half)) as u8,
-                (unsure >> (CHUNK * half)) as u8,
-            );
+    pub(super) fn push_lanes(&mut self, group: &Group, masks: [(u8, u8); 2], home: u32) {
+        for (chunk, (keep, unsure)) in group.chunks.iter().zip(masks) {
             let at = self.written;
-            *slots(self.partner, at) = KEPT_LANES[usize::from(keep)]
-                .map(|lane| (chunk.start + lane) | u32::from(unsure >> lane & 1) << 31);
+            let lanes = &KEPT_LANES[usize::from(keep)];
+            *slots(self.partner, at) = lanes.map(|lane| chunk.start + lane);
             *slots(self.home, at) = [home; CHUNK];
+            if unsure != 0 {
+                self.flag(at, lanes, keep, unsure);
+            }
             self.written += keep.count_ones() as usize;
+        }
+    }
+
+    /// Flags [`UNSURE`] the kept lanes `lanes[..]` of `keep` written from
+    /// slot `at` that are set in `unsure`.
+    #[cold]
+    fn flag(&mut self, at: usize, lanes: &[u32; CHUNK], keep: u8, unsure: u8) {
+        let kept = lanes.iter().take(keep.count_ones() as usize);
+        for (slot, &lane) in self.partner[at..].iter_mut().zip(kept) {
+            if unsure >> lane & 1 == 1 {
+                *slot |= UNSURE;
+            }
         }
     }
 
@@ -301,63 +313,71 @@ impl<'a> Probe<'a, PORTABLE> {
     }
 }
 
-/// A group of [`LANES`] entries: two chunks' coordinates and sorted
-/// indices, and which lanes hold an entry.
+/// A group of two chunks' coordinates, for the portable test.
 pub(super) struct Group {
-    p: [[f32; LANES]; 3],
-    index: [u32; LANES],
-    valid: u16,
+    p: [[[f32; CHUNK]; 3]; 2],
     chunks: [Chunk; 2],
 }
 
 impl<const KERNEL: u8> Probe<'_, KERNEL> {
-    /// The group of the chunks `low` (lanes 0–7) and `high` (8–15).
+    /// The group of the chunks `chunks`.
     #[inline(always)]
     pub(super) fn group(&self, chunks: [Chunk; 2]) -> Group {
-        let half = |column: &[f32], chunk: Chunk| -> [f32; CHUNK] {
+        let mut p = [[[0.0; CHUNK]; 3]; 2];
+        for (p, chunk) in p.iter_mut().zip(chunks) {
             let start = chunk.start as usize;
-            let mut lanes = [0.0; CHUNK];
-            // The columns hold a chunk of padding past the last entry.
-            lanes.copy_from_slice(&column[start..start + CHUNK]);
-            lanes
-        };
-        let both = |column: &[f32]| -> [f32; LANES] {
-            let (low, high) = (half(column, chunks[0]), half(column, chunks[1]));
-            std::array::from_fn(|k| if k < CHUNK { low[k] } else { high[k - CHUNK] })
-        };
-        let [x, y, z] = self.columns;
-        let valid = |chunk: Chunk| (1u16 << chunk.len.min(CHUNK as u32)) - 1;
-        Group {
-            p: [both(x), both(y), both(z)],
-            index: std::array::from_fn(|k| chunks[k / CHUNK].start + (k % CHUNK) as u32),
-            valid: valid(chunks[0]) | valid(chunks[1]) << CHUNK,
-            chunks,
+            for (p, column) in p.iter_mut().zip(self.columns) {
+                // The columns hold a chunk of padding past the last entry.
+                p.copy_from_slice(&column[start..start + CHUNK]);
+            }
         }
+        Group { p, chunks }
     }
 
-    /// The kept lanes of `group` for the home entry `home` (those after it
-    /// with f32 `d² < keep`) and, among them, those with `d² ≥ sure`.
-    /// Squared as `(x² + y²) + z²`, without fused multiply-adds.
+    /// Per chunk of `group`, the lanes kept for the home entry `home`
+    /// (entries after it with f32 `d² < keep`) and, among them, those with
+    /// `d² ≥ sure`.
     #[inline(always)]
-    pub(super) fn close_lanes(&self, group: &Group, home: u32) -> (u16, u16) {
+    pub(super) fn close_lanes(&self, group: &Group, home: u32) -> [(u8, u8); 2] {
         let h = home as usize;
         let [x, y, z] = self.columns;
         let home_p = [x[h], y[h], z[h]];
-        let axis = |a: usize| -> [f32; LANES] {
-            std::array::from_fn(|k| {
-                let d = group.p[a][k] - home_p[a];
-                d * d
-            })
-        };
-        let (ax, ay, az) = (axis(0), axis(1), axis(2));
-        let (mut keep, mut unsure) = (0u16, 0u16);
-        for k in 0..LANES {
-            let d2 = ax[k] + ay[k] + az[k];
-            let after = group.index[k] > home;
-            keep |= u16::from(after && d2 < self.limits.keep) << k;
-            unsure |= u16::from(d2 >= self.limits.sure) << k;
+        let [low, high] = group.chunks;
+        [
+            self.chunk_lanes(&group.p[0], low, home_p, home),
+            self.chunk_lanes(&group.p[1], high, home_p, home),
+        ]
+    }
+
+    /// [`close_lanes`](Self::close_lanes) of one chunk, squared as
+    /// `(x² + y²) + z²` without fused multiply-adds (loops over fixed
+    /// arrays, which the compiler vectorises). Only the home cell's own
+    /// chunks can hold entries up to the home entry (every other strip lies
+    /// after the home cell): skipping them is one shift.
+    #[inline(always)]
+    fn chunk_lanes(
+        &self,
+        p: &[[f32; CHUNK]; 3],
+        chunk: Chunk,
+        home_p: [f32; 3],
+        home: u32,
+    ) -> (u8, u8) {
+        let mut d2 = [0.0f32; CHUNK];
+        for (p, home) in p.iter().zip(home_p) {
+            for (d2, &c) in d2.iter_mut().zip(p) {
+                let d = c - home;
+                // 0 + x² is x² exactly: the sum is (x² + y²) + z².
+                *d2 += d * d;
+            }
         }
-        keep &= group.valid;
+        let (mut keep, mut unsure) = (0u8, 0u8);
+        for (k, &d2) in d2.iter().enumerate() {
+            keep |= u8::from(d2 < self.limits.keep) << k;
+            unsure |= u8::from(d2 >= self.limits.sure) << k;
+        }
+        let skip = (home + 1).saturating_sub(chunk.start).min(CHUNK as u32);
+        let lanes = ((1u16 << chunk.len.min(CHUNK as u32)) - 1) & (0xff << skip);
+        keep &= lanes as u8;
         (keep, unsure & keep)
     }
 }

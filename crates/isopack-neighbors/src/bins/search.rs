@@ -275,8 +275,8 @@ fn test_group<const KERNEL: u8>(
     }
     let group = probe.group(chunks);
     for home in homes {
-        let (keep, unsure) = probe.close_lanes(&group, home);
-        hits.push_lanes(&group, keep, unsure, home);
+        let masks = probe.close_lanes(&group, home);
+        hits.push_lanes(&group, masks, home);
     }
 }
 
