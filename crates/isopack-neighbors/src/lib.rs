@@ -12,9 +12,10 @@
 //! and proposes a spatial (Morton) ordering of beads for cache locality
 //! ([`spatial_order`], [`permute`], [`invert_permutation`]). The pair search
 //! can run on the rayon pool ([`VerletList::set_parallel`]), and runs
-//! compiled for AVX-512 (its inner loop written with intrinsics) or AVX2
-//! on x86-64 CPUs that have them (detected at run time); the list is the
-//! same bit for bit either way. Candidates are tested in f32, sixteen at a
+//! compiled for AVX-512 or AVX2 (its group test written with intrinsics,
+//! and with AVX-512 the conversion of hits to pairs too) on x86-64 CPUs
+//! that have them (detected at run time); the list is the same bit for bit
+//! either way. Candidates are tested in f32, sixteen at a
 //! time, against thresholds from an error bound; the few the bound leaves
 //! undecided are re-tested in f64, so the list is exactly the f64 one.
 //!

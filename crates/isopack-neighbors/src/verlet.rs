@@ -307,12 +307,19 @@ const GROUP: usize = 8;
 #[inline(always)]
 fn two_largest(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
     let mut lanes = TopTwo::default();
-    let mut now = s.chunks_exact(GROUP);
-    let mut then = reference.chunks_exact(GROUP);
-    for (now, then) in (&mut now).zip(&mut then) {
-        lanes.add(lengths, now, then);
+    let n = s.len().min(reference.len());
+    let full = n - n % GROUP;
+    let (now, then): (&[f64], &[f64]) = (
+        bytemuck::cast_slice(&s[..full]),
+        bytemuck::cast_slice(&reference[..full]),
+    );
+    for (now, then) in now
+        .chunks_exact(3 * GROUP)
+        .zip(then.chunks_exact(3 * GROUP))
+    {
+        lanes.add_group(lengths, now, then);
     }
-    lanes.add(lengths, now.remainder(), then.remainder());
+    lanes.add(lengths, &s[full..n], &reference[full..n]);
     if lanes.nan {
         return (f64::NAN, f64::NAN);
     }
@@ -334,11 +341,45 @@ struct TopTwo {
 }
 
 impl TopTwo {
-    /// Bead l of a group (or of the last, shorter one) goes to lane l.
+    /// A full group of beads, as flat coordinates (x, y, z of each bead):
+    /// component-wise differences and squares over the whole group, then
+    /// per bead `(x² + y²) + z²`, as [`add`](Self::add) sums it. (Reading
+    /// the group flat keeps the vector layout in the source: built bead by
+    /// bead, the compiler's choice of registers changed from build to
+    /// build, by up to 2.4× in time.)
+    #[inline(always)]
+    fn add_group(&mut self, lengths: DVec3, now: &[f64], then: &[f64]) {
+        let (Some(now), Some(then)) = (
+            now.first_chunk::<{ 3 * GROUP }>(),
+            then.first_chunk::<{ 3 * GROUP }>(),
+        ) else {
+            unreachable!("chunks of 3 × GROUP coordinates");
+        };
+        let l = lengths.to_array();
+        let mut square = [0.0; 3 * GROUP];
+        for (k, square) in square.iter_mut().enumerate() {
+            let d = l[k % 3] * (now[k] - then[k]);
+            *square = d * d;
+        }
+        let d2: [f64; GROUP] =
+            std::array::from_fn(|b| square[3 * b] + square[3 * b + 1] + square[3 * b + 2]);
+        self.update(d2);
+    }
+
+    /// Bead l of the last, shorter group goes to lane l.
     #[inline(always)]
     fn add(&mut self, lengths: DVec3, now: &[DVec3], then: &[DVec3]) {
-        for (l, (now, then)) in now.iter().zip(then).enumerate() {
-            let d2 = (lengths * (*now - *then)).length_squared();
+        let mut d2 = [0.0; GROUP];
+        for (d2, (now, then)) in d2.iter_mut().zip(now.iter().zip(then)) {
+            *d2 = (lengths * (*now - *then)).length_squared();
+        }
+        self.update(d2);
+    }
+
+    /// Lane l takes the squared displacement `d2[l]` (zero adds nothing).
+    #[inline(always)]
+    fn update(&mut self, d2: [f64; GROUP]) {
+        for (l, d2) in d2.into_iter().enumerate() {
             self.nan |= d2.is_nan();
             self.second[l] = self.second[l].max(self.first[l].min(d2));
             self.first[l] = self.first[l].max(d2);
