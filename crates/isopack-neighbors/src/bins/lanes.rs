@@ -57,8 +57,9 @@ pub(super) struct Chunk {
 /// The bound, per axis of length L: a stored coordinate is `L·(p + g)`,
 /// `p ∈ [0,1)`, `g ∈ {−1,0,1}`, so within 2L of 0: a real bead's computed
 /// in f64 and rounded once to f32 (relative error u = 2⁻²⁴, at most uL),
-/// a ghost copy's perhaps as a real one plus ±L in f32 (at most
-/// uL + uL + 2uL); their difference is rounded once more. For a candidate
+/// a ghost copy's at most 4uL (an x-ghost rounded once from up to 2L; a
+/// y- or z-ghost a copy plus ±L in f32, uL + uL + 2uL, one axis shifted
+/// per copy); their difference is rounded once more. For a candidate
 /// within the range `r`, its f32 difference is thus within
 /// `δ_α ≈ u·(5L + r)` of the f64 separation
 /// (itself within 1e-12·L of the exact one, from |s| ≤ 32). The vector
