@@ -42,11 +42,11 @@ pub fn run() -> anyhow::Result<()> {
             }
         }
         let (cpu, wall, collisions) = best.context("no repetition ran")?;
-        println!(
+        crate::stdout::line(format_args!(
             "{{\"collisions\":{collisions},\"collisions_per_s\":{:.4e},\"cpu_s\":{cpu:.4},\"n\":{},\"name\":\"ed.collisions\",\"phi\":{phi},\"seed\":{SEED},\"wall_s\":{wall:.4}}}",
             collisions as f64 / cpu,
             hs.len(),
-        );
+        ))?;
     }
     Ok(())
 }

@@ -48,13 +48,13 @@ pub fn run() -> anyhow::Result<()> {
         }
         let (wall, cpu) = best.context("no repetition ran")?;
         let per = 1e9 / (STEPS * N) as f64;
-        println!(
+        crate::stdout::line(format_args!(
             "{{\"contacts_per_bead\":{z:.3},\"cpu_ns_per_particle_step\":{:.1},\"dt\":{:.4e},\"heap_bytes_per_bead\":{:.0},\"n\":{N},\"name\":\"md.step\",\"ns_per_particle_step\":{:.1},\"phi\":{phi:.4},\"seed\":{SEED},\"steps\":{STEPS},\"threads\":{threads}}}",
             cpu * per,
             md.dt(),
             md.heap_bytes() as f64 / N as f64,
             wall * per,
-        );
+        ))?;
     }
     Ok(())
 }

@@ -35,7 +35,7 @@ pub fn run() -> anyhow::Result<()> {
         ] {
             list.set_parallel(parallel);
             let timing = time_us(BUILD_REPEATS, || list.build(&cell, &s).context("build"))?;
-            print_line(name, phi, BUILD_REPEATS, timing, list.pairs().len());
+            print_line(name, phi, BUILD_REPEATS, timing, list.pairs().len())?;
         }
         let moved: Vec<DVec3> = s.iter().map(|&si| si + DVec3::splat(1e-4)).collect();
         let timing = time_us(CHECK_REPEATS, || {
@@ -43,15 +43,21 @@ pub fn run() -> anyhow::Result<()> {
             Ok(())
         })?;
         let name = "neighbors.is_valid";
-        print_line(name, phi, CHECK_REPEATS, timing, list.pairs().len());
+        print_line(name, phi, CHECK_REPEATS, timing, list.pairs().len())?;
     }
     Ok(())
 }
 
-fn print_line(name: &str, phi: f64, repeats: usize, (cpu, wall_min): (f64, f64), pairs: usize) {
-    println!(
+fn print_line(
+    name: &str,
+    phi: f64,
+    repeats: usize,
+    (cpu, wall_min): (f64, f64),
+    pairs: usize,
+) -> anyhow::Result<()> {
+    crate::stdout::line(format_args!(
         "{{\"n\":{N},\"name\":\"{name}\",\"pairs\":{pairs},\"phi\":{phi},\"repeats\":{repeats},\"seed\":{SEED},\"skin\":{SKIN},\"us\":{cpu:.2},\"wall_us_min\":{wall_min:.2}}}"
-    );
+    ))
 }
 
 /// Mean on-CPU time and fastest wall time of `op`, in microseconds.

@@ -49,7 +49,7 @@ pub fn run() -> anyhow::Result<()> {
             Ok(())
         })?;
         let report = report.expect("timed at least once");
-        println!(
+        crate::stdout::line(format_args!(
             "{{\"assemble_ms\":{assemble:.2},\"assemble_wall_ms\":{assemble_wall:.2},\"check_ms\":{check:.1},\"check_wall_ms\":{check_wall:.1},\"cholesky_ms\":{:.1},\"model\":\"{model:?}\",\"n\":{},\"name\":\"rigidity.check\",\"nc\":{},\"nf\":{},\"nnz_l\":{},\"ordering\":\"{}\",\"rigid\":{},\"seed\":{SEED},\"threads\":1}}",
             check - assemble,
             packing.n(),
@@ -58,7 +58,7 @@ pub fn run() -> anyhow::Result<()> {
             report.nnz_l,
             report.ordering,
             report.is_rigid(),
-        );
+        ))?;
     }
     Ok(())
 }

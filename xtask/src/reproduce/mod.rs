@@ -142,8 +142,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         args.out.join("table-iv.json"),
         &serde_json::to_string_pretty(&json)?,
     )?;
-    println!("{md}");
-    println!("written: {}", args.out.join("table-iv.md").display());
+    crate::stdout::line(format_args!("{md}"))?;
+    let written = args.out.join("table-iv.md");
+    crate::stdout::line(format_args!("written: {}", written.display()))?;
     Ok(())
 }
 
