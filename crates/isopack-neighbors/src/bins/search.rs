@@ -457,6 +457,47 @@ mod tests {
         }
     }
 
+    /// Dense clumps (30 beads within half a diameter, several clumps per
+    /// cell, one across a periodic corner): strips of many chunks, groups
+    /// whose two chunks come from different strips, and a hit buffer that
+    /// must grow; every code path finds every pair once, as brute force
+    /// does, and all paths in the same order.
+    #[test]
+    fn dense_clumps_match_brute_force_on_every_path() {
+        let (lengths, range) = (DVec3::new(6.0, 5.0, 7.0), 1.1);
+        let cell = Cell::new(lengths).expect("box");
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let centres = [
+            DVec3::new(0.2, 0.3, 0.4),
+            DVec3::new(0.25, 0.35, 0.45),
+            DVec3::new(0.7, 0.6, 0.1),
+            DVec3::new(0.99, 0.99, 0.99),
+        ];
+        let mut s = Vec::new();
+        for centre in centres {
+            for _ in 0..30 {
+                let jitter = DVec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
+                s.push(Cell::wrap(centre + cell.to_frac(jitter * 0.5)));
+            }
+        }
+        let expected = brute_force(&cell, &s, range);
+        assert!(
+            expected.len() > 4 * 435,
+            "the clumps must be complete graphs"
+        );
+        let mut bins = Bins::default();
+        bins.bin(lengths, range, &s).expect("in range");
+        let portable = in_search_order(&bins, &s, lengths, range, "portable");
+        for path in paths() {
+            assert_eq!(found(&bins, &s, lengths, range, path), expected, "{path}");
+            assert_eq!(
+                in_search_order(&bins, &s, lengths, range, path),
+                portable,
+                "{path}"
+            );
+        }
+    }
+
     /// The AVX-512 conversion of hits forms the pairs the scalar
     /// `pair_of` forms, images included (beads left unwrapped, so entry
     /// offsets vary), in the same order.
