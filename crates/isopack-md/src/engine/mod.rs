@@ -273,6 +273,12 @@ impl Md {
         self.step
     }
 
+    /// Neighbour-list builds so far, the first at construction (rebuild
+    /// statistics: steps per build measure how much of the skin a step uses).
+    pub fn list_builds(&self) -> u64 {
+        self.neighbors.build_count()
+    }
+
     /// The cell.
     pub fn cell(&self) -> &Cell {
         &self.cell
