@@ -457,6 +457,42 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+        /// Random systems (solid fraction 0.05–0.7, boxes from the smallest
+        /// admissible length to elongated ones, a few beads unwrapped by a
+        /// period): every code path finds exactly the brute-force pairs,
+        /// and all paths in the same order.
+        #[test]
+        fn every_path_matches_brute_force_on_random_systems(
+            phi in 0.05f64..0.7,
+            n in 2usize..300,
+            short in [2.21f64..5.0, 2.21f64..5.0],
+            seed in proptest::prelude::any::<u64>(),
+        ) {
+            let range = 1.1;
+            let long = (n as f64 * std::f64::consts::PI / 6.0 / (phi * short[0] * short[1])).max(2.21);
+            let lengths = DVec3::new(short[0], long, short[1]);
+            let cell = Cell::new(lengths).expect("box");
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let s: Vec<DVec3> = (0..n)
+                .map(|k| {
+                    let p = DVec3::new(rng.random(), rng.random(), rng.random());
+                    if k % 5 == 0 { p + DVec3::new(1.0, 0.0, -1.0) } else { p }
+                })
+                .collect();
+            let mut bins = Bins::default();
+            bins.bin(lengths, range, &s).expect("in range");
+            let expected = brute_force(&cell, &s, range);
+            let portable = in_search_order(&bins, &s, lengths, range, "portable");
+            for path in paths() {
+                proptest::prop_assert_eq!(found(&bins, &s, lengths, range, path), expected.clone(), "{}", path);
+                proptest::prop_assert_eq!(in_search_order(&bins, &s, lengths, range, path), portable.clone(), "{}", path);
+            }
+        }
+    }
+
     /// Dense clumps (30 beads within half a diameter, several clumps per
     /// cell, one across a periodic corner): strips of many chunks, groups
     /// whose two chunks come from different strips, and a hit buffer that
