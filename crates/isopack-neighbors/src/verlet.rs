@@ -108,21 +108,21 @@ impl VerletList {
         }
         let range = self.range();
         let lengths = cell.lengths();
+        let (minimum, maximum) = (2.0 * range, MAX_LENGTH_IN_RANGES * range);
         for (axis, length) in lengths.to_array().into_iter().enumerate() {
-            if length <= 2.0 * range {
+            let axis = axis + 1;
+            if length <= minimum {
                 return Err(NeighborError::BoxTooSmall {
-                    axis: axis + 1,
+                    axis,
                     length,
-                    minimum: 2.0 * range,
+                    minimum,
                 });
             }
-        }
-        for (axis, length) in lengths.to_array().into_iter().enumerate() {
-            if length > MAX_LENGTH_IN_RANGES * range {
+            if length > maximum {
                 return Err(NeighborError::BoxTooLarge {
-                    axis: axis + 1,
+                    axis,
                     length,
-                    maximum: MAX_LENGTH_IN_RANGES * range,
+                    maximum,
                 });
             }
         }

@@ -274,6 +274,25 @@ pub(super) const AVX2: u8 = 1;
 /// ([`avx512::test_group`](super::avx512::test_group)).
 pub(super) const AVX512: u8 = 2;
 
+/// Whether this CPU has what the intrinsics kernel `kernel` needs
+/// ([`AVX512`]: AVX-512F, BMI2, POPCNT; [`AVX2`]: AVX2, FMA, POPCNT;
+/// [`PORTABLE`] always), checked at run time (the answer is cached).
+pub(super) fn cpu_has(kernel: u8) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::is_x86_feature_detected as has;
+        match kernel {
+            AVX512 => has!("avx512f") && has!("bmi2") && has!("popcnt"),
+            AVX2 => has!("avx2") && has!("fma") && has!("popcnt"),
+            _ => true,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        !matches!(kernel, AVX512 | AVX2)
+    }
+}
+
 /// What the distance test needs: the coordinate columns, cut to one
 /// common length so that one bounds check serves all loads of a group,
 /// and the thresholds. `KERNEL`: which group test runs ([`PORTABLE`],

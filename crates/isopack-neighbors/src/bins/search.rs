@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use glam::DVec3;
 
-use super::lanes::{Chunk, HitWriter, Hits, Probe, AVX2, AVX512, CHUNK, PORTABLE, UNSURE};
+use super::lanes::{cpu_has, Chunk, HitWriter, Hits, Probe, AVX2, AVX512, CHUNK, PORTABLE, UNSURE};
 use super::{packed, Bins, Entry};
 use crate::NeighborPair;
 
@@ -56,34 +56,19 @@ impl Bins {
     ) {
         let probe = Probe::new(self, lengths, range);
         let hits = &mut scratch.hits;
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("bmi2")
-            && std::arch::is_x86_feature_detected!("popcnt")
-        {
-            // SAFETY: the CPU has AVX-512F, BMI2 and POPCNT, checked just
-            // above.
+        // One arm per kernel, the best the CPU has first (the intrinsics
+        // arms exist on x86-64 only).
+        match () {
+            // SAFETY (both): `cpu_has` checked that the CPU has what the
+            // build needs.
+            #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
-            unsafe {
-                self.search_avx512(layers, &probe, hits);
-            }
-            self.convert(scratch, s, lengths, range);
-            return;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma")
-            && std::arch::is_x86_feature_detected!("popcnt")
-        {
-            // SAFETY: the CPU has AVX2, FMA and POPCNT, checked just above.
+            () if cpu_has(AVX512) => unsafe { self.search_avx512(layers, &probe, hits) },
+            #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
-            unsafe {
-                self.search_avx2(layers, &probe, hits);
-            }
-            self.convert(scratch, s, lengths, range);
-            return;
+            () if cpu_has(AVX2) => unsafe { self.search_avx2(layers, &probe, hits) },
+            () => self.search_layers(layers, &probe, hits),
         }
-        self.search_layers(layers, &probe, hits);
         self.convert(scratch, s, lengths, range);
     }
 
@@ -206,7 +191,7 @@ impl Bins {
         pairs.reserve(n);
         let mut done = 0;
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        if cpu_has(AVX512) {
             // SAFETY: the CPU has AVX-512F, checked just above.
             #[allow(unsafe_code)]
             unsafe {
@@ -296,34 +281,18 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    use super::{Bins, Probe, SearchScratch};
+    use super::{cpu_has, Bins, Probe, SearchScratch, AVX2, AVX512, PORTABLE};
     use crate::NeighborPair;
 
     /// The code paths of the search this CPU can run: the portable code,
-    /// the same compiled for AVX2, and the AVX-512 build with its
-    /// intrinsics scan, where available.
+    /// the AVX2 and the AVX-512 builds with their intrinsics, where
+    /// available.
     fn paths() -> Vec<&'static str> {
-        let mut paths = vec!["portable"];
-        #[cfg(target_arch = "x86_64")]
-        for (path, present) in [
-            (
-                "avx2",
-                std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-                    && std::arch::is_x86_feature_detected!("popcnt"),
-            ),
-            (
-                "avx512",
-                std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("bmi2")
-                    && std::arch::is_x86_feature_detected!("popcnt"),
-            ),
-        ] {
-            if present {
-                paths.push(path);
-            }
-        }
-        paths
+        [("portable", PORTABLE), ("avx2", AVX2), ("avx512", AVX512)]
+            .into_iter()
+            .filter(|&(_, kernel)| cpu_has(kernel))
+            .map(|(path, _)| path)
+            .collect()
     }
 
     /// The pairs found by one code path, as sorted `(i, j, image)`.
@@ -540,7 +509,7 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn vector_conversion_matches_the_scalar_one() {
-        if !std::arch::is_x86_feature_detected!("avx512f") {
+        if !cpu_has(AVX512) {
             return;
         }
         let (lengths, range) = (DVec3::new(8.0, 6.6, 9.9), 1.1);
