@@ -1,3 +1,5 @@
+//! Bead arrays, contact records and the packing they make up.
+
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -82,21 +84,32 @@ impl ContactRecord {
         self.branch.normalize()
     }
 
-    /// Normal deflection h = a − |branch| for beads of diameter `a`.
-    pub fn overlap(&self, a: f64) -> f64 {
-        a - self.branch.length()
+    /// Normal deflection h = 1 − |branch|, in bead diameters (the unit of
+    /// length, see [`Packing`]).
+    pub fn overlap(&self) -> f64 {
+        1.0 - self.branch.length()
     }
 }
 
-/// A packing: cell, equal beads of diameter `diameter`, their state and the
-/// contacts with their forces. This is what the engines produce, what
-/// metrics and rigidity analysis read and what snapshots store.
+/// A packing: cell, equal beads, their state and the contacts with their
+/// forces. This is what the engines produce, what metrics and rigidity
+/// analysis read and what snapshots store.
+///
+/// **The bead diameter is the unit of length** (a = 1, with m = 1 and
+/// P = 1 the reduced units of the whole workspace), so a packing has no
+/// diameter field: every length in it — cell edges, branch vectors,
+/// deflections — is in bead diameters. A field that could only ever hold 1
+/// would be one more thing to check and one more way to disagree (the MD
+/// engine had to refuse any other value); a packing of beads of another
+/// size is this one with its lengths rescaled. Snapshots of format 1 stored
+/// the diameter; `isopack-io` reads them and refuses any value but 1.
+///
+/// The fields are public for the engines that build packings; the contract
+/// every reader may rely on is [`Packing::validate`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Packing {
     /// The periodic cell.
     pub cell: Cell,
-    /// Bead diameter a (1 in reduced units).
-    pub diameter: f64,
     /// Bead state.
     pub beads: Beads,
     /// Contacts with their forces, sorted by (i, j).
@@ -111,8 +124,8 @@ impl Packing {
         self.beads.len()
     }
 
-    /// Solid fraction Φ.
+    /// Solid fraction Φ of the n beads of diameter 1.
     pub fn solid_fraction(&self) -> f64 {
-        self.cell.solid_fraction(self.n(), self.diameter)
+        self.cell.solid_fraction(self.n(), 1.0)
     }
 }

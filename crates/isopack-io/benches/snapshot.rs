@@ -22,7 +22,7 @@ fn fcc_snapshot(k: usize) -> Snapshot {
         .map(|(i, j)| ContactRecord {
             i,
             j,
-            branch: DVec3::new(1.0, 0.01 * j as f64, 0.0),
+            branch: cell.separation(beads.s[i as usize], beads.s[j as usize]),
             normal_force: 0.8,
             tangential: DVec3::new(0.0, 0.01, 0.02),
         })
@@ -31,7 +31,6 @@ fn fcc_snapshot(k: usize) -> Snapshot {
         Material::from_kappa(39000.0, 0.3, Friction::Coulomb(0.3), 0.98).expect("valid material");
     let packing = Packing {
         cell,
-        diameter: 1.0,
         beads,
         contacts,
         material,

@@ -1,72 +1,9 @@
+//! The errors of the file operations.
+
 use std::path::PathBuf;
 
-use isopack_core::ParamError;
+use isopack_core::PackingError;
 use thiserror::Error;
-
-/// A packing that cannot be stored or was read back damaged: names the bead,
-/// contact or field at fault.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum PackingError {
-    /// A bead column does not have one entry per bead.
-    #[error("bead column `{column}` has {len} entries for {n} beads")]
-    ColumnLength {
-        /// Column name (`vel`, `omega`, `force`, `torque`).
-        column: &'static str,
-        /// Its length.
-        len: usize,
-        /// Number of beads (length of `s`).
-        n: usize,
-    },
-    /// A bead value is NaN or infinite.
-    #[error("bead {bead}: `{column}` is not finite")]
-    NonFiniteBead {
-        /// Bead index (0-based).
-        bead: usize,
-        /// Column name.
-        column: &'static str,
-    },
-    /// A fractional coordinate lies outside `[0, 1)`.
-    #[error("bead {bead}: fractional position {s:?} is outside [0, 1)")]
-    OutsideCell {
-        /// Bead index (0-based).
-        bead: usize,
-        /// The offending fractional position.
-        s: [f64; 3],
-    },
-    /// A contact refers to a bead that does not exist, or has `i >= j`.
-    #[error("contact {contact}: beads ({i}, {j}) must satisfy i < j < n = {n}")]
-    ContactIndex {
-        /// Contact index (0-based).
-        contact: usize,
-        /// First bead.
-        i: u32,
-        /// Second bead.
-        j: u32,
-        /// Number of beads.
-        n: usize,
-    },
-    /// Contacts are not sorted by strictly increasing `(i, j)`.
-    #[error("contact {contact}: ({i}, {j}) is not after the previous contact (sorted by (i, j), no duplicates)")]
-    ContactOrder {
-        /// Contact index (0-based).
-        contact: usize,
-        /// First bead.
-        i: u32,
-        /// Second bead.
-        j: u32,
-    },
-    /// A contact value is NaN or infinite, or its branch vector is zero.
-    #[error("contact {contact}: `{field}` is not finite (or the branch is zero)")]
-    NonFiniteContact {
-        /// Contact index (0-based).
-        contact: usize,
-        /// Field name (`branch`, `normal_force`, `tangential`).
-        field: &'static str,
-    },
-    /// A cell, diameter or material parameter is invalid.
-    #[error(transparent)]
-    Param(#[from] ParamError),
-}
 
 /// What is wrong with the bytes of a snapshot, or with the snapshot to write.
 #[derive(Debug, Error)]
@@ -88,12 +25,14 @@ pub enum SnapshotError {
         found: [u8; 8],
     },
     /// The file was written by a newer (or unknown) format version.
-    #[error("snapshot format version {found} is not supported (this isopack reads version {supported}); upgrade isopack")]
+    #[error("snapshot format version {found} is not supported (this isopack reads versions {oldest} to {newest}); upgrade isopack")]
     UnsupportedVersion {
         /// Version in the file.
         found: u32,
-        /// Version this build reads and writes.
-        supported: u32,
+        /// Oldest version this build reads.
+        oldest: u32,
+        /// Version this build writes (the newest it reads).
+        newest: u32,
     },
     /// The payload is shorter or longer than the header says.
     #[error("payload is {actual} bytes but the header declares {declared}: file truncated or appended to")]
@@ -125,9 +64,17 @@ pub enum SnapshotError {
     /// The snapshot could not be encoded.
     #[error("snapshot could not be encoded: {0}")]
     Encode(postcard::Error),
-    /// The decoded (or to-be-written) packing is invalid.
+    /// The decoded (or to-be-written) packing breaks the packing contract
+    /// ([`Packing::validate`](isopack_core::Packing::validate)).
     #[error("invalid packing: {0}")]
     Packing(#[from] PackingError),
+    /// A format-1 snapshot stores a bead diameter other than 1, which the
+    /// unit of length (a = 1) cannot represent.
+    #[error("format-1 snapshot has bead diameter {diameter}: lengths are in bead diameters, so only 1 can be read")]
+    Diameter {
+        /// The stored diameter.
+        diameter: f64,
+    },
     /// The provenance parameters are not valid JSON.
     #[error("provenance parameters are not valid JSON: {0}")]
     Parameters(#[from] serde_json::Error),

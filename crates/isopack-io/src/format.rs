@@ -5,9 +5,17 @@ use crate::SnapshotError;
 /// First 8 bytes of every snapshot file.
 pub const MAGIC: [u8; 8] = *b"ISOPACK\0";
 
-/// Snapshot format version written by this build (and the only one it
-/// reads). Bump it whenever the postcard layout of `Snapshot` changes.
-pub const FORMAT_VERSION: u32 = 1;
+/// Snapshot format version written by this build. Bump it whenever the
+/// postcard layout of `Snapshot` changes, and keep reading the older ones.
+///
+/// - 1: the packing stored its bead diameter (always 1), and its contract
+///   did not tie branch vectors to positions.
+/// - 2: no diameter (lengths are in bead diameters), the full contract of
+///   [`Packing::validate`](isopack_core::Packing::validate).
+pub const FORMAT_VERSION: u32 = 2;
+
+/// Oldest format version this build reads.
+pub const OLDEST_READABLE_VERSION: u32 = 1;
 
 /// Header length in bytes: magic (8), version (u32), payload length (u64),
 /// CRC32 of the payload (u32), all little-endian.
@@ -24,11 +32,12 @@ pub(crate) fn frame(payload: &[u8]) -> Vec<u8> {
     bytes
 }
 
-/// Checks the header of `bytes` and returns the payload it protects.
+/// Checks the header of `bytes` and returns the format version and the
+/// payload it protects.
 ///
 /// Checks run in the order magic, version, length, checksum, so a file of
 /// another kind or version is reported as such rather than as corrupted.
-pub(crate) fn unframe(bytes: &[u8]) -> Result<&[u8], SnapshotError> {
+pub(crate) fn unframe(bytes: &[u8]) -> Result<(u32, &[u8]), SnapshotError> {
     let (header, payload) =
         bytes
             .split_first_chunk::<HEADER_LEN>()
@@ -45,10 +54,11 @@ pub(crate) fn unframe(bytes: &[u8]) -> Result<&[u8], SnapshotError> {
         return Err(SnapshotError::BadMagic { found });
     }
     let version = u32::from_le_bytes(version.try_into().expect("4-byte slice"));
-    if version != FORMAT_VERSION {
+    if !(OLDEST_READABLE_VERSION..=FORMAT_VERSION).contains(&version) {
         return Err(SnapshotError::UnsupportedVersion {
             found: version,
-            supported: FORMAT_VERSION,
+            oldest: OLDEST_READABLE_VERSION,
+            newest: FORMAT_VERSION,
         });
     }
     let declared = u64::from_le_bytes(length.try_into().expect("8-byte slice"));
@@ -63,5 +73,5 @@ pub(crate) fn unframe(bytes: &[u8]) -> Result<&[u8], SnapshotError> {
     if stored != computed {
         return Err(SnapshotError::Checksum { stored, computed });
     }
-    Ok(payload)
+    Ok((version, payload))
 }

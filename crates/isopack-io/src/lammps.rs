@@ -9,7 +9,7 @@ use isopack_core::{DVec3, Packing};
 use serde_json::{json, Value};
 
 use crate::atomic::write_atomic;
-use crate::{validate_packing, IoError};
+use crate::IoError;
 
 /// Path of the units sidecar written beside a dump: `<path>.units.json`.
 pub fn units_sidecar_path(path: impl AsRef<Path>) -> PathBuf {
@@ -32,7 +32,8 @@ pub fn write_lammps_dump(
     timestep: u64,
 ) -> Result<(), IoError> {
     let beads = &packing.beads;
-    let radius = 0.5 * packing.diameter;
+    // Lengths are in bead diameters.
+    let radius = 0.5;
     let layout = Layout {
         count_item: "NUMBER OF ATOMS",
         rows_item: "ATOMS id type x y z radius vx vy vz fx fy fz",
@@ -88,7 +89,7 @@ fn write_dump(
     layout: Layout,
     mut row: impl FnMut(&mut String, usize),
 ) -> Result<(), IoError> {
-    validate_packing(packing).map_err(|source| IoError::Export {
+    packing.validate().map_err(|source| IoError::Export {
         path: path.to_path_buf(),
         source,
     })?;
@@ -155,7 +156,7 @@ fn write_sidecar(dump: &Path, packing: &Packing, timestep: u64) -> Result<(), Io
             "force_n": "value * P_pa * a_m^2",
             "time_s": "value * tau_s, tau_s = sqrt(m_kg / (a_m * P_pa)), m_kg = rho * pi * a_m^3 / 6"
         },
-        "diameter": packing.diameter,
+        "diameter": 1.0,
         "cell_lengths": packing.cell.lengths().to_array(),
         "material": {
             "kappa": m.kappa(),

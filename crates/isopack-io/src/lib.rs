@@ -10,10 +10,12 @@
 //!   CRC32 of the payload `u32`, all little-endian) followed by the postcard
 //!   encoding of the snapshot. Writes are atomic (temporary file in the same
 //!   directory, fsync, rename). Reads check magic, version, length,
-//!   checksum, then the packing itself (finite numbers, consistent column
-//!   lengths, contact indices `i < j < n`, contacts sorted), and say which
+//!   checksum, then the packing itself against the contract of
+//!   [`Packing::validate`](isopack_core::Packing::validate), and say which
 //!   check failed in a typed [`IoError`]; a damaged file never yields a
-//!   packing.
+//!   packing. Writes check the same contract, so an invalid packing is
+//!   refused when written, not discovered when read back. Format 1 (which
+//!   stored a bead diameter, always 1) is still read.
 //! - [`write_lammps_dump`] and [`write_lammps_contacts`] export the beads
 //!   (`ITEM: ATOMS id type x y z radius vx vy vz fx fy fz`) and the contacts
 //!   (`ITEM: ENTRIES id1 id2 nx ny nz N Tx Ty Tz`) as LAMMPS text dumps that
@@ -27,7 +29,7 @@
 //!
 //! let (cell, s) = fcc(1, 1.0, 0.45).unwrap();
 //! let material = Material::from_kappa(39000.0, 0.3, Friction::None, 0.98).unwrap();
-//! let packing = Packing { cell, diameter: 1.0, beads: Beads::at_rest(s), contacts: vec![], material };
+//! let packing = Packing { cell, beads: Beads::at_rest(s), contacts: vec![], material };
 //! let params = std::collections::BTreeMap::from([("phi", 0.45)]);
 //! let provenance = Provenance::new("gas", "lattice", 7, &params).unwrap();
 //! let path = std::env::temp_dir().join(format!("isopack-doc-{}.isnap", std::process::id()));
@@ -49,12 +51,11 @@ mod error;
 mod format;
 mod lammps;
 mod snapshot;
-mod validate;
+mod v1;
 
 pub use atomic::write_text;
-pub use error::{IoError, PackingError, SnapshotError};
-pub use format::{FORMAT_VERSION, HEADER_LEN, MAGIC};
+pub use error::{IoError, SnapshotError};
+pub use format::{FORMAT_VERSION, HEADER_LEN, MAGIC, OLDEST_READABLE_VERSION};
 pub use lammps::{units_sidecar_path, write_lammps_contacts, write_lammps_dump};
 pub use snapshot::{decode_snapshot, encode_snapshot, read_snapshot, write_snapshot};
 pub use snapshot::{Provenance, Snapshot};
-pub use validate::validate_packing;

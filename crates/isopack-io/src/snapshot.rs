@@ -9,7 +9,8 @@ use serde_json::{Map, Value};
 
 use crate::atomic::write_atomic;
 use crate::format::{frame, unframe};
-use crate::{validate_packing, IoError, SnapshotError};
+use crate::v1::SnapshotV1;
+use crate::{IoError, SnapshotError};
 
 /// Everything needed to resume from, or to analyse, a packing: the state and
 /// its provenance.
@@ -97,30 +98,40 @@ fn canonical(value: Value) -> Value {
 }
 
 /// Encodes a snapshot as the bytes of a snapshot file (header + postcard
-/// payload), after checking the packing and the parameters JSON.
+/// payload, format [`FORMAT_VERSION`](crate::FORMAT_VERSION)), after
+/// checking the packing ([`Packing::validate`]) and the parameters JSON.
 pub fn encode_snapshot(snapshot: &Snapshot) -> Result<Vec<u8>, SnapshotError> {
-    check(snapshot)?;
+    snapshot.packing.validate()?;
+    snapshot.provenance.parameters_json()?;
     let payload = postcard::to_stdvec(snapshot).map_err(SnapshotError::Encode)?;
     Ok(frame(&payload))
 }
 
 /// Decodes the bytes of a snapshot file, checking header, checksum, the
-/// packing and the parameters JSON.
+/// packing and the parameters JSON. Format 2 is checked against the whole
+/// packing contract ([`Packing::validate`]); format 1, whose branch vectors
+/// were not tied to the positions, against what it promised
+/// ([`Packing::validate_records`], diameter 1).
 pub fn decode_snapshot(bytes: &[u8]) -> Result<Snapshot, SnapshotError> {
-    let payload = unframe(bytes)?;
-    let (snapshot, rest): (Snapshot, &[u8]) =
-        postcard::take_from_bytes(payload).map_err(SnapshotError::Decode)?;
-    if !rest.is_empty() {
-        return Err(SnapshotError::TrailingPayload { extra: rest.len() });
-    }
-    check(&snapshot)?;
+    let snapshot = match unframe(bytes)? {
+        (1, payload) => take_all::<SnapshotV1>(payload)?.upgrade()?,
+        (_, payload) => {
+            let snapshot: Snapshot = take_all(payload)?;
+            snapshot.packing.validate()?;
+            snapshot
+        }
+    };
+    snapshot.provenance.parameters_json()?;
     Ok(snapshot)
 }
 
-fn check(snapshot: &Snapshot) -> Result<(), SnapshotError> {
-    validate_packing(&snapshot.packing)?;
-    snapshot.provenance.parameters_json()?;
-    Ok(())
+/// The postcard value that is the whole of `payload`.
+fn take_all<'a, T: Deserialize<'a>>(payload: &'a [u8]) -> Result<T, SnapshotError> {
+    let (value, rest) = postcard::take_from_bytes(payload).map_err(SnapshotError::Decode)?;
+    if !rest.is_empty() {
+        return Err(SnapshotError::TrailingPayload { extra: rest.len() });
+    }
+    Ok(value)
 }
 
 /// Writes `snapshot` to `path` atomically (temporary file in the same

@@ -302,10 +302,10 @@ impl ContactStore {
 
     /// Keeps the histories given by contact records (a packing being
     /// resumed), in any order.
-    pub fn stash_records(&mut self, records: &[ContactRecord], diameter: f64) {
+    pub fn stash_records(&mut self, records: &[ContactRecord]) {
         self.carry.clear();
         for r in records {
-            let overlap = r.overlap(diameter);
+            let overlap = r.overlap();
             if overlap > 0.0 {
                 let history = ContactHistory {
                     tangential: r.tangential,
@@ -390,7 +390,7 @@ mod tests {
     fn histories_follow_their_pair_across_a_rebuild() {
         let old = [pair(0, 1), pair(0, 5), pair(2, 3), pair(4, 7)];
         let mut store = ContactStore::default();
-        store.stash_records(&[], 1.0);
+        store.stash_records(&[]);
         store.restore(&old, &rows(&old, 8), 2);
         // Slots opened out of list order, as contacts form.
         store.chunks[1].open(1, &touching(3.0));
@@ -413,16 +413,13 @@ mod tests {
     fn candidates_are_the_pairs_without_a_slot_until_they_get_one() {
         let pairs = [pair(0, 1), pair(0, 2), pair(1, 2), pair(3, 4)];
         let mut store = ContactStore::default();
-        store.stash_records(
-            &[ContactRecord {
-                i: 0,
-                j: 2,
-                branch: DVec3::new(0.99, 0.0, 0.0),
-                normal_force: 1.0,
-                tangential: DVec3::ZERO,
-            }],
-            1.0,
-        );
+        store.stash_records(&[ContactRecord {
+            i: 0,
+            j: 2,
+            branch: DVec3::new(0.99, 0.0, 0.0),
+            normal_force: 1.0,
+            tangential: DVec3::ZERO,
+        }]);
         store.restore(&pairs, &rows(&pairs, 5), 1);
         let contacts = &mut store.chunks[0];
         assert_eq!(contacts.slot, [u32::MAX, 0, u32::MAX, u32::MAX]);

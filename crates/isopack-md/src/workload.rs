@@ -31,7 +31,6 @@ pub fn random_loose_packing(
     }
     Ok(in_spatial_order(Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts: Vec::new(),
         material,

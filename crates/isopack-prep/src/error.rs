@@ -1,3 +1,5 @@
+//! The error of a preparation.
+
 use std::path::PathBuf;
 
 use thiserror::Error;
@@ -29,8 +31,9 @@ pub enum PrepError {
     Cache {
         /// The file.
         path: PathBuf,
-        /// What failed.
-        source: isopack_io::IoError,
+        /// What failed (boxed: a packing error names its values, and the
+        /// other variants should not pay for its size).
+        source: Box<isopack_io::IoError>,
     },
     /// A step record could not be encoded.
     #[error("step record: {0}")]

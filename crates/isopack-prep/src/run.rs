@@ -1,3 +1,5 @@
+//! The pipeline that runs procedures step by step and caches each result.
+
 use std::path::{Path, PathBuf};
 
 use isopack_core::{fcc_edge_cells, Beads, Material, Packing, ParamError};
@@ -199,7 +201,7 @@ fn check_shape(
 fn cache_error(path: &Path, source: isopack_io::IoError) -> PrepError {
     PrepError::Cache {
         path: path.to_path_buf(),
-        source,
+        source: Box::new(source),
     }
 }
 
@@ -257,7 +259,6 @@ fn melt(
     // Melting scattered the lattice order; spatial labels speed up the MD.
     let packing = in_spatial_order(Packing {
         cell: state.cell,
-        diameter: 1.0,
         beads: Beads::at_rest(state.positions),
         contacts: Vec::new(),
         material,

@@ -1,3 +1,6 @@
+//! The error of the rigidity analysis.
+
+use isopack_core::PackingError;
 use thiserror::Error;
 
 /// Everything that can go wrong in the rigidity analysis. Each variant names
@@ -16,16 +19,9 @@ pub enum RigidityError {
         /// Entries given.
         found: usize,
     },
-    /// A contact record names a bead that the packing does not have.
-    #[error("contact {contact} names bead {bead}, but the packing has {n} beads")]
-    BeadOutOfRange {
-        /// Index of the contact in `Packing::contacts`.
-        contact: usize,
-        /// The offending bead index.
-        bead: u32,
-        /// Number of beads of the packing.
-        n: usize,
-    },
+    /// The packing breaks its contract ([`Packing::validate`](isopack_core::Packing::validate)).
+    #[error("invalid packing: {0}")]
+    Packing(#[from] PackingError),
     /// A contact index given to a selection is beyond the packing's contacts.
     #[error("contact index {index} out of range: the packing has {total} contacts")]
     ContactOutOfRange {
@@ -33,26 +29,6 @@ pub enum RigidityError {
         index: usize,
         /// Number of contacts of the packing.
         total: usize,
-    },
-    /// A contact joins a bead to (an image of) itself.
-    #[error("contact {contact} joins bead {bead} to itself")]
-    SelfContact {
-        /// Index of the contact in `Packing::contacts`.
-        contact: usize,
-        /// The bead.
-        bead: u32,
-    },
-    /// A contact carries a non-finite or degenerate value.
-    #[error("contact {contact} (beads {i}-{j}): {problem}")]
-    BadContact {
-        /// Index of the contact in `Packing::contacts`.
-        contact: usize,
-        /// First bead.
-        i: u32,
-        /// Second bead.
-        j: u32,
-        /// What is wrong (`non-finite branch vector`, `zero-length branch`, ...).
-        problem: &'static str,
     },
     /// A parameter of the analysis is out of range.
     #[error("invalid parameter `{field}` = {value}: {reason}")]

@@ -1,3 +1,6 @@
+//! The analysed network: a selection of a packing's beads and contacts
+//! with the stiffnesses of the contact law.
+
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
 use isopack_core::Packing;
@@ -220,14 +223,15 @@ pub struct Network {
 }
 
 impl Network {
-    /// Selects beads and contacts of `packing` and evaluates K_N(h), K_T(h)
-    /// with `law` at h = a − |branch|. A contact with h ≤ 0 gets zero
+    /// Selects beads and contacts of a valid `packing` ([`Packing::validate`])
+    /// and evaluates K_N(h), K_T(h) with `law` at h = 1 − |branch| (in a). A contact with h ≤ 0 gets zero
     /// stiffness (it is then a mechanism of K(1), not of G).
     pub fn new(
         packing: &Packing,
         law: &HertzMindlin,
         selection: &Selection,
     ) -> Result<Self, RigidityError> {
+        packing.validate()?;
         let n = packing.n();
         check_len("bead roles", n, selection.roles.len())?;
         if let Some(mask) = &selection.contacts {
@@ -244,13 +248,12 @@ impl Network {
         let mut record = Vec::new();
         let mut contacts = Vec::new();
         for (index, c) in packing.contacts.iter().enumerate() {
-            validate_contact(index, c, n)?;
             let kept = selection.contacts.as_ref().is_none_or(|m| m[index]);
             let roles = [selection.roles[c.i as usize], selection.roles[c.j as usize]];
             if !kept || roles.contains(&BeadRole::Excluded) || roles == [BeadRole::Fixed; 2] {
                 continue;
             }
-            let h = c.overlap(packing.diameter);
+            let h = c.overlap();
             let tangential = match selection.model {
                 ContactModel::Frictional => c.tangential,
                 ContactModel::Frictionless => DVec3::ZERO,
@@ -406,35 +409,4 @@ fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Ri
             found,
         })
     }
-}
-
-fn validate_contact(
-    contact: usize,
-    c: &isopack_core::ContactRecord,
-    n: usize,
-) -> Result<(), RigidityError> {
-    for bead in [c.i, c.j] {
-        if bead as usize >= n {
-            return Err(RigidityError::BeadOutOfRange { contact, bead, n });
-        }
-    }
-    if c.i == c.j {
-        return Err(RigidityError::SelfContact { contact, bead: c.i });
-    }
-    let bad = |problem| RigidityError::BadContact {
-        contact,
-        i: c.i,
-        j: c.j,
-        problem,
-    };
-    if !c.branch.is_finite() {
-        return Err(bad("non-finite branch vector"));
-    }
-    if c.branch.length() == 0.0 {
-        return Err(bad("zero-length branch vector"));
-    }
-    if !c.normal_force.is_finite() || !c.tangential.is_finite() {
-        return Err(bad("non-finite contact force"));
-    }
-    Ok(())
 }

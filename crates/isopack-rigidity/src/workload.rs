@@ -94,7 +94,6 @@ pub fn diluted_fcc(spec: &DilutedFcc, material: Material) -> Result<Packing, Rig
         .collect();
     Ok(Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts,
         material,

@@ -32,7 +32,6 @@ fn fcc_packing(k: usize) -> Packing {
     let material = Material::from_kappa(39000.0, 0.3, Friction::None, 0.98).expect("valid");
     Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts,
         material,

@@ -1,3 +1,5 @@
+//! The force-carrying backbone and its rattlers (Sec. III E 1).
+
 use isopack_core::Packing;
 use serde::Serialize;
 
@@ -34,9 +36,10 @@ impl Backbone {
     /// with fewer than `min_contacts` force-carrying contacts with beads not
     /// yet removed (which includes beads whose forces are all below the
     /// tolerance); the next sweep looks only at neighbours of removed beads.
-    /// Runs in O(n + contacts).
+    /// Runs in O(n + contacts), after checking the packing's contract
+    /// ([`Packing::validate`]).
     pub fn identify(packing: &Packing, threshold: Threshold) -> Result<Self, StructureError> {
-        check_contacts(packing)?;
+        packing.validate()?;
         let n = packing.n();
         let graph = ForceGraph::new(packing, threshold);
         let mut valence: Vec<u32> = (0..n).map(|b| graph.degree(b) as u32).collect();
@@ -108,26 +111,6 @@ impl Backbone {
             self.rattlers.len() as f64 / self.n() as f64
         }
     }
-}
-
-/// Checks what the metrics index or divide by: contact beads distinct and
-/// in range, forces finite.
-pub(crate) fn check_contacts(packing: &Packing) -> Result<(), StructureError> {
-    let n = packing.n();
-    for (contact, c) in packing.contacts.iter().enumerate() {
-        if c.i == c.j || c.i as usize >= n || c.j as usize >= n {
-            return Err(StructureError::ContactIndex {
-                contact,
-                i: c.i,
-                j: c.j,
-                n,
-            });
-        }
-        if !c.normal_force.is_finite() || !c.tangential.is_finite() {
-            return Err(StructureError::NonFiniteForce { contact });
-        }
-    }
-    Ok(())
 }
 
 /// Force-carrying contacts as an adjacency list in compressed rows: the

@@ -1,34 +1,15 @@
-use isopack_core::ParamError;
+//! The error of the structure metrics.
+
+use isopack_core::{PackingError, ParamError};
 use thiserror::Error;
 
 /// Why a structure metric cannot be computed: names the contact or the
 /// parameter at fault.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum StructureError {
-    /// A contact refers to a bead that does not exist, or to itself.
-    #[error("contact {contact}: beads ({i}, {j}) must be distinct and < n = {n}")]
-    ContactIndex {
-        /// Contact index (0-based).
-        contact: usize,
-        /// First bead.
-        i: u32,
-        /// Second bead.
-        j: u32,
-        /// Number of beads.
-        n: usize,
-    },
-    /// A contact force is NaN or infinite.
-    #[error("contact {contact}: normal or tangential force is not finite")]
-    NonFiniteForce {
-        /// Contact index (0-based).
-        contact: usize,
-    },
-    /// A bead position is NaN or infinite.
-    #[error("bead {bead}: position is not finite")]
-    NonFinitePosition {
-        /// Bead index (0-based).
-        bead: usize,
-    },
+    /// The packing breaks its contract ([`Packing::validate`](isopack_core::Packing::validate)).
+    #[error("invalid packing: {0}")]
+    Packing(#[from] PackingError),
     /// A selection mask does not have one entry per bead.
     #[error("bead selection has {len} entries for {n} beads")]
     SelectionLength {

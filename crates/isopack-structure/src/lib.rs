@@ -39,7 +39,7 @@
 //!     }
 //! }
 //! let material = Material::from_kappa(39000.0, 0.3, Friction::None, 0.98).unwrap();
-//! let packing = Packing { cell, diameter: 1.0, beads: Beads::at_rest(s), contacts, material };
+//! let packing = Packing { cell, beads: Beads::at_rest(s), contacts, material };
 //! let (backbone, metrics) = NetworkMetrics::of_packing(&packing).unwrap();
 //! assert!(backbone.rattlers.is_empty());
 //! assert_eq!(metrics.z_star, Some(12.0));

@@ -1,3 +1,5 @@
+//! Coordination and force statistics of the backbone (Tables II–VI).
+
 use isopack_core::Packing;
 use serde::Serialize;
 
@@ -126,9 +128,7 @@ impl NetworkMetrics {
             x2: distribution.get(2).copied().unwrap_or(0.0),
             contact_distribution: distribution,
             mean_normal_force: mean,
-            pressure_eq22: mean.map(|m| {
-                z * phi * m / (std::f64::consts::PI * packing.diameter * packing.diameter)
-            }),
+            pressure_eq22: mean.map(|m| z * phi * m / std::f64::consts::PI),
             z2: reduced_moment(&normal, 2.0),
             z5_3: reduced_moment(&normal, 5.0 / 3.0),
             forces: ForceSplit::new(backbone_records(), reference),

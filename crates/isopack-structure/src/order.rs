@@ -1,3 +1,6 @@
+//! Bond-orientational order: Steinhardt Q4, Q6, crystalline bonds and
+//! clusters (Sec. III D, eqs. 25–28, Tables I, VII–VIII).
+
 use std::f64::consts::PI;
 
 use isopack_core::{DVec3, Packing, ParamError};
@@ -108,7 +111,7 @@ pub fn bond_order(packing: &Packing, params: BondOrderParams) -> Result<BondOrde
     ParamError::non_negative("min_correlation", params.min_correlation)?;
     let n = packing.n();
     let all = selection(n, None)?;
-    let pairs = pairs_within(packing, params.cutoff * packing.diameter, &all)?;
+    let pairs = pairs_within(packing, params.cutoff, &all)?;
     let BeadHarmonics { q4, q6, degree } = BeadHarmonics::new(n, &pairs);
     let mut global = [(0.0, 0.0); MAX_L + 1];
     for q in &q6 {

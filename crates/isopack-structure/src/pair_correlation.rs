@@ -1,3 +1,6 @@
+//! The pair correlation g(r) and the gap-dependent coordination z(h)
+//! (Sec. III F 2, IV E 2).
+
 use isopack_core::{Packing, ParamError};
 use serde::Serialize;
 
@@ -46,19 +49,18 @@ pub struct PairCorrelation {
 
 /// g(r) of the selected beads (all: definition I; backbone only:
 /// definition III): `g_k = count_k / [N_s(N_s − 1)/2 · V_k/Ω]` with `V_k` the
-/// volume of shell k. `r_max·a` must not exceed half the smallest cell
-/// length.
+/// volume of shell k. `r_max` (in a) must not exceed half the smallest
+/// cell length.
 pub fn pair_correlation(
     packing: &Packing,
     bins: RadialBins,
     selected: Option<&[bool]>,
 ) -> Result<PairCorrelation, StructureError> {
     let selected = selection(packing.n(), selected)?;
-    let a = packing.diameter;
-    let pairs = pairs_within(packing, bins.r_max * a, &selected)?;
+    let pairs = pairs_within(packing, bins.r_max, &selected)?;
     let mut counts = vec![0usize; bins.bins];
     for p in &pairs {
-        let r = p.branch.length() / a;
+        let r = p.branch.length();
         let k = ((r - bins.r_min) / bins.width()).floor();
         if k >= 0.0 && (k as usize) < bins.bins {
             counts[k as usize] += 1;
@@ -67,8 +69,8 @@ pub fn pair_correlation(
     let beads = selected.iter().filter(|&&s| s).count();
     let pair_density = 0.5 * beads as f64 * beads.saturating_sub(1) as f64 / packing.cell.volume();
     let shell = |k: usize| {
-        let r0 = (bins.r_min + k as f64 * bins.width()) * a;
-        let r1 = r0 + bins.width() * a;
+        let r0 = bins.r_min + k as f64 * bins.width();
+        let r1 = r0 + bins.width();
         4.0 / 3.0 * std::f64::consts::PI * (r1.powi(3) - r0.powi(3))
     };
     let g = counts
@@ -102,10 +104,9 @@ pub fn gap_coordination(
         ParamError::positive("1 + h", 1.0 + h)?;
     }
     let selected = selection(packing.n(), selected)?;
-    let a = packing.diameter;
     let h_max = gaps.iter().copied().fold(0.0, f64::max);
-    let pairs = pairs_within(packing, (1.0 + h_max) * a, &selected)?;
-    let mut pair_gaps: Vec<f64> = pairs.iter().map(|p| p.branch.length() / a - 1.0).collect();
+    let pairs = pairs_within(packing, 1.0 + h_max, &selected)?;
+    let mut pair_gaps: Vec<f64> = pairs.iter().map(|p| p.branch.length() - 1.0).collect();
     pair_gaps.sort_by(f64::total_cmp);
     let beads = selected.iter().filter(|&&s| s).count().max(1) as f64;
     Ok(gaps

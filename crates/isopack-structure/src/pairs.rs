@@ -20,8 +20,8 @@ pub(crate) fn selection(n: usize, mask: Option<&[bool]>) -> Result<Vec<bool>, St
     }
 }
 
-/// Every pair of selected beads whose centres are at most `reach` apart
-/// (real units), sorted by (i, j). `reach` must not exceed half the smallest
+/// Every pair of selected beads of a valid packing whose centres are at
+/// most `reach` apart (real units, a), sorted by (i, j). `reach` must not exceed half the smallest
 /// cell length, where the nearest image stops being unique.
 ///
 /// Beads are binned in a grid of cells at least `reach` wide, so only the 27
@@ -40,9 +40,7 @@ pub(crate) fn pairs_within(
             limit,
         });
     }
-    if let Some(bead) = packing.beads.s.iter().position(|s| !s.is_finite()) {
-        return Err(StructureError::NonFinitePosition { bead });
-    }
+    packing.validate()?;
     let grid = Grid::new(packing, reach, selected);
     let mut pairs = Vec::new();
     let mut consider = |i: usize, j: usize| {

@@ -10,7 +10,7 @@ use std::path::Path;
 use isopack_core::DVec3;
 use isopack_io::read_snapshot;
 
-use crate::common::{bless, frame, raw_file, sample_snapshot, tests_dir};
+use crate::common::{bless, frame, raw_file, raw_file_v1, sample_snapshot, tests_dir};
 
 /// (name, bytes, expected piece of the message).
 fn cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
@@ -45,12 +45,12 @@ fn cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
         ("wrong_magic", magic, "not an isopack snapshot"),
         (
             "future_version",
-            frame(2, &payload),
-            "format version 2 is not supported",
+            frame(3, &payload),
+            "format version 3 is not supported",
         ),
         (
             "garbage_payload",
-            frame(1, &[0xff; 40]),
+            frame(2, &[0xff; 40]),
             "does not decode as a snapshot",
         ),
         (
@@ -61,12 +61,12 @@ fn cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
         (
             "infinite_normal_force",
             invalid(|s| s.packing.contacts[2].normal_force = f64::INFINITY),
-            "contact 2: `normal_force` is not finite",
+            "contact 2 (1, 2): `normal_force` is not finite",
         ),
         (
             "contact_index_out_of_range",
             invalid(|s| s.packing.contacts[5].j = 7),
-            "contact 5: beads (5, 7) must satisfy i < j < n = 7",
+            "contact 5: beads (5, 7) must satisfy j < n = 7",
         ),
         (
             "contact_i_not_below_j",
@@ -83,7 +83,7 @@ fn cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
         (
             "contacts_unsorted",
             invalid(|s| s.packing.contacts.swap(1, 2)),
-            "contact 2: (0, 4) is not after the previous contact",
+            "contact 2: (0, 4) comes after (1, 2): contacts must be sorted",
         ),
         (
             "missing_torque",
@@ -104,9 +104,28 @@ fn cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
                 // length (the first 8 payload bytes) in the encoding.
                 let mut bytes = postcard::to_stdvec(&sample_snapshot()).expect("encodable");
                 bytes[..8].copy_from_slice(&(-3.0f64).to_le_bytes());
-                frame(1, &bytes)
+                frame(2, &bytes)
             },
             "invalid parameter `L1` = -3",
+        ),
+        (
+            "branch_mismatch",
+            invalid(|s| s.packing.contacts[3].branch.y += 1e-6),
+            "contact 3 (2, 6): `branch` differs from the nearest-image separation",
+        ),
+        (
+            "v1_diameter_not_one",
+            raw_file_v1(&sample_snapshot(), 2.0),
+            "format-1 snapshot has bead diameter 2",
+        ),
+        (
+            "v1_contact_index_out_of_range",
+            {
+                let mut s = sample_snapshot();
+                s.packing.contacts[5].j = 7;
+                raw_file_v1(&s, 1.0)
+            },
+            "contact 5: beads (5, 7) must satisfy j < n = 7",
         ),
         (
             "bad_parameters_json",

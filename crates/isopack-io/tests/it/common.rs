@@ -8,7 +8,8 @@ use isopack_io::{Provenance, Snapshot};
 use serde::Serialize;
 
 /// Seven beads in a non-cubic cell, every column non-trivial, contacts with
-/// tangential forces, values spanning many magnitudes (including -0.0 and a
+/// tangential forces and their branch vectors the beads' nearest-image
+/// separations, values spanning many magnitudes (including -0.0 and a
 /// subnormal, which must survive bit for bit).
 pub fn sample_snapshot() -> Snapshot {
     let cell = Cell::new(DVec3::new(3.0, 3.5, 4.25)).expect("valid cell");
@@ -40,7 +41,7 @@ pub fn sample_snapshot() -> Snapshot {
             ContactRecord {
                 i,
                 j,
-                branch: DVec3::new(0.999 - 1e-5 * t, 0.01 * t, -0.02),
+                branch: cell.separation(beads.s[i as usize], beads.s[j as usize]),
                 normal_force: 0.8 + 0.1 * t,
                 tangential: DVec3::new(0.0, 0.03 * t, -0.01),
             }
@@ -50,7 +51,6 @@ pub fn sample_snapshot() -> Snapshot {
         Material::from_kappa(39000.0, 0.3, Friction::Coulomb(0.3), 0.98).expect("valid material");
     let packing = Packing {
         cell,
-        diameter: 1.0,
         beads,
         contacts,
         material,
@@ -77,6 +77,17 @@ pub fn sample_snapshot() -> Snapshot {
     }
 }
 
+/// The sample as the golden format-1 file stores it: the branch vectors of
+/// the day, not tied to the positions (format 1 did not promise it).
+pub fn sample_snapshot_v1() -> Snapshot {
+    let mut sample = sample_snapshot();
+    for (k, c) in sample.packing.contacts.iter_mut().enumerate() {
+        let t = k as f64;
+        c.branch = DVec3::new(0.999 - 1e-5 * t, 0.01 * t, -0.02);
+    }
+    sample
+}
+
 /// The documented header (magic, version u32, length u64, CRC32 u32, all
 /// little-endian) written independently of the crate, so tests check the
 /// specification rather than the implementation.
@@ -89,10 +100,34 @@ pub fn frame(version: u32, payload: &[u8]) -> Vec<u8> {
     bytes
 }
 
-/// A snapshot file of `snapshot` framed by the test, bypassing the crate's
-/// validation (for invalid packings).
+/// A snapshot file of `snapshot` framed by the test (format 2), bypassing
+/// the crate's validation (for invalid packings).
 pub fn raw_file(snapshot: &Snapshot) -> Vec<u8> {
-    frame(1, &postcard::to_stdvec(snapshot).expect("encodable"))
+    frame(2, &postcard::to_stdvec(snapshot).expect("encodable"))
+}
+
+/// A format-1 file of `snapshot` with bead diameter `diameter`, framed and
+/// laid out by the test: the format-1 packing had the diameter after the
+/// cell.
+pub fn raw_file_v1(snapshot: &Snapshot, diameter: f64) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct PackingV1<'a> {
+        cell: &'a Cell,
+        diameter: f64,
+        beads: &'a Beads,
+        contacts: &'a [ContactRecord],
+        material: &'a Material,
+    }
+    let p = &snapshot.packing;
+    let packing = PackingV1 {
+        cell: &p.cell,
+        diameter,
+        beads: &p.beads,
+        contacts: &p.contacts,
+        material: &p.material,
+    };
+    let payload = postcard::to_stdvec(&(packing, &snapshot.provenance)).expect("encodable");
+    frame(1, &payload)
 }
 
 /// A fresh empty folder under the target's scratch directory.

@@ -28,7 +28,7 @@ prop_compose! {
         (s in prop::collection::vec(frac(), n),
          columns in prop::collection::vec((vec3(), vec3(), vec3(), vec3()), n),
          pairs in prop::collection::btree_set((0..n as u32, 0..n as u32), 0..20),
-         forces in prop::collection::vec((vec3(), finite(), vec3()), 20),
+         forces in prop::collection::vec((finite(), vec3()), 20),
          l in (0.5..10.0f64, 0.5..10.0f64, 0.5..10.0f64),
          mu in prop_oneof![Just(0.0), 0.01..1.0f64, Just(f64::INFINITY)],
          seed in any::<u64>())
@@ -41,14 +41,15 @@ prop_compose! {
             beads.force[b] = f;
             beads.torque[b] = t;
         }
+        let cell = Cell::new(DVec3::new(l.0, l.1, l.2)).expect("valid cell");
         let contacts = pairs
             .into_iter()
             .filter(|(i, j)| i < j)
             .zip(forces)
-            .map(|((i, j), (branch, normal_force, tangential))| ContactRecord {
+            .map(|((i, j), (normal_force, tangential))| ContactRecord {
                 i,
                 j,
-                branch: branch + DVec3::X * 1e-3,
+                branch: cell.separation(beads.s[i as usize], beads.s[j as usize]),
                 normal_force,
                 tangential,
             })
@@ -56,8 +57,7 @@ prop_compose! {
             .collect();
         let friction = Friction::from_mu(mu).expect("valid mu");
         let packing = Packing {
-            cell: Cell::new(DVec3::new(l.0, l.1, l.2)).expect("valid cell"),
-            diameter: 1.0,
+            cell,
             beads,
             contacts,
             material: Material::from_kappa(181000.0, 0.3, friction, 0.98).expect("valid"),

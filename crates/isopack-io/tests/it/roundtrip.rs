@@ -2,14 +2,13 @@
 
 use isopack_io::{decode_snapshot, encode_snapshot, read_snapshot, write_snapshot, Snapshot};
 
-use crate::common::{bless, sample_snapshot, scratch, tests_dir};
+use crate::common::{bless, raw_file_v1, sample_snapshot, sample_snapshot_v1, scratch, tests_dir};
 
 /// Every f64 of the packing, as bits, in a fixed order.
 fn float_bits(snapshot: &Snapshot) -> Vec<u64> {
     let p = &snapshot.packing;
     let b = &p.beads;
     let mut bits: Vec<u64> = p.cell.lengths().to_array().map(f64::to_bits).to_vec();
-    bits.push(p.diameter.to_bits());
     for column in [&b.s, &b.vel, &b.omega, &b.force, &b.torque] {
         bits.extend(column.iter().flat_map(|v| v.to_array().map(f64::to_bits)));
     }
@@ -57,12 +56,14 @@ fn parameters_are_sorted_json() {
     assert_eq!(fresh.isopack_version, env!("CARGO_PKG_VERSION"));
 }
 
-/// Version-1 files written today must stay readable: the stored golden file
+/// Files of the current format must stay readable: the stored golden file
 /// must decode to the sample, and encoding the sample must give its bytes.
-/// Regenerate only on a deliberate format change (bump FORMAT_VERSION).
+/// Regenerate only on a deliberate format change (bump FORMAT_VERSION and
+/// add a golden file for the new version; keep the old ones).
 #[test]
-fn golden_version_1_file_is_stable() {
-    let path = tests_dir("data").join("sample_v1.isnap");
+fn golden_version_2_file_is_stable() {
+    assert_eq!(isopack_io::FORMAT_VERSION, 2);
+    let path = tests_dir("data").join("sample_v2.isnap");
     let sample = sample_snapshot();
     if bless() {
         write_snapshot(&path, &sample).expect("writable");
@@ -71,4 +72,18 @@ fn golden_version_1_file_is_stable() {
     assert_eq!(encode_snapshot(&sample).expect("valid"), stored);
     let back = read_snapshot(&path).expect("golden file readable");
     assert_eq!(float_bits(&back), float_bits(&sample));
+}
+
+/// The golden format-1 file (written by the format-1 code, never
+/// regenerated) still reads, bit for bit, and the test's own format-1
+/// layout gives its bytes, so the fixtures built with it are format 1 too.
+#[test]
+fn golden_version_1_file_still_reads() {
+    let path = tests_dir("data").join("sample_v1.isnap");
+    let sample = sample_snapshot_v1();
+    let stored = std::fs::read(&path).expect("golden file present");
+    assert_eq!(raw_file_v1(&sample, 1.0), stored);
+    let back = read_snapshot(&path).expect("golden file readable");
+    assert_eq!(float_bits(&back), float_bits(&sample));
+    assert_eq!(back.provenance, sample.provenance);
 }

@@ -167,7 +167,7 @@ impl Md {
             scratch_torque: vec![DVec3::ZERO; n],
             scratch_spin: vec![SpinFreedom::Free; n],
         };
-        md.store.stash_records(&contacts, 1.0);
+        md.store.stash_records(&contacts);
         md.relist()?;
         md.evaluate_forces(0.0)?;
         md.cell_accel = md.cell_acceleration(md.volume_stress_kinetic());

@@ -29,7 +29,6 @@ impl Md {
         contacts.sort_unstable_by_key(|c| (c.i, c.j));
         Packing {
             cell: self.cell,
-            diameter: 1.0,
             beads: Beads {
                 s: self.s.iter().map(|s| Cell::wrap(*s)).collect(),
                 vel: self.sdot.iter().map(|v| *v * lengths).collect(),

@@ -2,7 +2,6 @@
 
 use std::sync::Arc;
 
-use glam::DVec3;
 use isopack_core::Packing;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
@@ -27,52 +26,15 @@ pub(super) fn bead_index(field: &'static str, bead: u32, n: usize) -> MdError {
     MdError::BeadIndex { field, bead, n }
 }
 
-/// Checks the packing and returns its number of beads.
+/// Checks the packing's contract ([`Packing::validate`]) and the engine's
+/// own condition (at least 2 beads); returns the number of beads.
 pub(super) fn check_packing(packing: &Packing) -> Result<usize, MdError> {
-    if packing.diameter != 1.0 {
-        return Err(MdError::Packing(format!(
-            "bead diameter is {}, the engine works in units of a (diameter 1)",
-            packing.diameter
-        )));
-    }
-    let beads = &packing.beads;
-    if !beads.is_consistent() {
-        return Err(MdError::Packing(
-            "bead columns have different lengths".into(),
-        ));
-    }
-    let n = beads.len();
+    packing
+        .validate()
+        .map_err(|e| MdError::Packing(e.to_string()))?;
+    let n = packing.n();
     if n < 2 {
         return Err(MdError::Packing(format!("{n} beads: need at least 2")));
-    }
-    let finite = |v: &[DVec3]| v.iter().position(|x| !x.is_finite());
-    for (name, column) in [
-        ("s", &beads.s),
-        ("vel", &beads.vel),
-        ("omega", &beads.omega),
-    ] {
-        if let Some(b) = finite(column) {
-            return Err(MdError::Packing(format!(
-                "bead {b}: `{name}` is not finite"
-            )));
-        }
-    }
-    let sorted = packing
-        .contacts
-        .windows(2)
-        .all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j));
-    if let Some(c) = packing
-        .contacts
-        .iter()
-        .find(|c| c.i >= c.j || c.j as usize >= n)
-    {
-        return Err(MdError::Packing(format!(
-            "contact ({}, {}) needs i < j < n = {n}",
-            c.i, c.j
-        )));
-    }
-    if !sorted {
-        return Err(MdError::Packing("contacts are not sorted by (i, j)".into()));
     }
     Ok(n)
 }

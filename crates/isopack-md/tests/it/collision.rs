@@ -31,7 +31,6 @@ fn head_on_collision_lasts_the_hertz_contact_time() {
     beads.vel[1] = DVec3::new(-0.5 * v, 0.0, 0.0);
     let packing = Packing {
         cell,
-        diameter: 1.0,
         beads,
         contacts: Vec::new(),
         material,

@@ -18,7 +18,6 @@ fn spinning_trio() -> Packing {
     beads.omega[2] = DVec3::new(0.0, 0.0, 1.0);
     Packing {
         cell,
-        diameter: 1.0,
         beads,
         contacts: Vec::new(),
         material: glass(Friction::Coulomb(0.3), 0.98),
@@ -107,7 +106,6 @@ fn undamped_motion_is_quenched_after_the_stall_window() {
         beads.vel = vec![DVec3::new(0.01, 0.0, 0.0); 2];
         let packing = Packing {
             cell: Cell::cubic(4.0).unwrap(),
-            diameter: 1.0,
             beads,
             contacts: Vec::new(),
             material: glass(Friction::Coulomb(0.3), 0.98),

@@ -14,7 +14,6 @@ fn two_beads(gap: f64, cell_edge: f64) -> Packing {
     ];
     Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts: Vec::new(),
         material: glass(Friction::None, 0.98),
@@ -101,10 +100,6 @@ fn inconsistent_parameters_are_rejected() {
     });
     let err = Md::new(two_beads(0.5, 5.0), params).unwrap_err();
     assert!(err.to_string().contains("max_inertia_number"), "{err}");
-
-    let mut packing = two_beads(0.5, 5.0);
-    packing.diameter = 2.0;
-    assert!(Md::new(packing, fixed(Friction::None)).is_err());
 }
 
 #[test]

@@ -32,7 +32,6 @@ fn fcc_crystal_settles_to_the_closed_form_spacing() {
     let (cell, s) = fcc(3, 1.0, 0.70).unwrap();
     let packing = Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts: Vec::new(),
         material,
@@ -62,7 +61,7 @@ fn fcc_crystal_settles_to_the_closed_form_spacing() {
     );
     assert_eq!(result.contacts.len(), 6 * n, "12 contacts per bead");
     for c in &result.contacts {
-        let overlap = c.overlap(1.0);
+        let overlap = c.overlap();
         assert!((overlap / h - 1.0).abs() < 1e-6, "h = {overlap} vs {h}");
     }
 }

@@ -17,19 +17,18 @@ pub fn material(frictional: bool) -> Material {
     Material::from_kappa(39000.0, 0.3, friction, 0.98).unwrap()
 }
 
-/// A packing from real positions in `cell`, bead diameter `a`, with one
+/// A packing from real positions in `cell` (in bead diameters), with one
 /// contact per listed pair (branch = nearest image), Hertz normal forces
-/// and the given tangential forces.
+/// and the given tangential forces; contacts sorted by (i, j).
 pub fn packing(
     cell: Cell,
-    a: f64,
     positions: &[DVec3],
     pairs: &[(u32, u32, DVec3)],
     material: Material,
 ) -> Packing {
     let law = HertzMindlin::new(&material);
     let s: Vec<DVec3> = positions.iter().map(|&r| cell.to_frac(r)).collect();
-    let contacts = pairs
+    let mut contacts: Vec<ContactRecord> = pairs
         .iter()
         .map(|&(i, j, tangential)| {
             let branch = cell.separation(s[i as usize], s[j as usize]);
@@ -38,14 +37,14 @@ pub fn packing(
                 i,
                 j,
                 branch,
-                normal_force: law.normal_force(a - branch.length()),
+                normal_force: law.normal_force(1.0 - branch.length()),
                 tangential: tangential - tangential.dot(n) * n,
             }
         })
         .collect();
+    contacts.sort_by_key(|c| (c.i, c.j));
     Packing {
         cell,
-        diameter: a,
         beads: Beads::at_rest(s),
         contacts,
         material,
@@ -65,7 +64,7 @@ pub fn fcc_packing(k: usize, phi: f64, frictional: bool) -> Packing {
             }
         }
     }
-    packing(cell, 1.0, &positions, &pairs, material(frictional))
+    packing(cell, &positions, &pairs, material(frictional))
 }
 
 /// One free sphere (bead 0) at the origin of a large cell touching fixed
@@ -80,7 +79,7 @@ pub fn sphere_on_fixed(normals: &[DVec3], h: f64, frictional: bool) -> (Packing,
         positions.push(centre + (1.0 - h) * n.normalize());
         pairs.push((0, k as u32 + 1, DVec3::ZERO));
     }
-    let p = packing(cell, 1.0, &positions, &pairs, material(frictional));
+    let p = packing(cell, &positions, &pairs, material(frictional));
     let mut roles = vec![BeadRole::Fixed; positions.len()];
     roles[0] = BeadRole::Free;
     let model = if frictional {
@@ -104,10 +103,11 @@ pub fn whole(p: &Packing) -> Network {
     Network::new(p, &law, &Selection::whole(p.n(), ContactModel::of(&law))).unwrap()
 }
 
-/// A random cluster of `n` beads of diameter 2 in the middle of a large
-/// periodic cell (so no contact crosses the boundary), each pair closer
-/// than 2 in contact with probability `p_contact`, random tangential
-/// forces. Returns the packing and the real positions.
+/// A random cluster of `n` beads in the middle of a large periodic cell (so
+/// no contact crosses the boundary), each pair closer than a in contact
+/// with probability `p_contact` (overlaps up to a: deep, so that all terms
+/// are of order one), random tangential forces. Returns the packing and
+/// the real positions.
 pub fn random_cluster(
     seed: u64,
     n: usize,
@@ -129,13 +129,13 @@ pub fn random_network(
     divalent: usize,
 ) -> (Packing, Vec<DVec3>) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let side = 1.2 * (n as f64).cbrt();
+    let side = 0.6 * (n as f64).cbrt();
     let (cell, origin) = if periodic {
-        (Cell::cubic(side.max(4.5)).unwrap(), DVec3::ZERO)
+        (Cell::cubic(side.max(2.25)).unwrap(), DVec3::ZERO)
     } else {
-        (Cell::cubic(40.0).unwrap(), DVec3::splat(20.0))
+        (Cell::cubic(20.0).unwrap(), DVec3::splat(10.0))
     };
-    let spread = if periodic { side.max(4.5) } else { side };
+    let spread = if periodic { side.max(2.25) } else { side };
     let positions: Vec<DVec3> = (0..n)
         .map(|_| origin + spread * DVec3::new(rng.random(), rng.random(), rng.random()))
         .collect();
@@ -152,7 +152,7 @@ pub fn random_network(
     for i in 0..core {
         for j in i + 1..core {
             let d = cell.separation(s[i], s[j]).length();
-            if d < 1.95 && d > 0.05 && rng.random::<f64>() < p_contact {
+            if d < 0.975 && d > 0.025 && rng.random::<f64>() < p_contact {
                 let t = tangential(&mut rng);
                 pairs.push((i as u32, j as u32, t));
             }
@@ -161,7 +161,7 @@ pub fn random_network(
     for extra in core..n {
         let mut near: Vec<(f64, usize)> = (0..core)
             .map(|j| (cell.separation(s[extra], s[j]).length(), j))
-            .filter(|&(d, _)| d < 1.95 && d > 0.05)
+            .filter(|&(d, _)| d < 0.975 && d > 0.025)
             .collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0));
         for &(_, j) in near.iter().take(2) {
@@ -177,6 +177,6 @@ pub fn random_network(
         Friction::None
     };
     let soft = Material::from_kappa(1.0, 0.3, friction, 0.5).unwrap();
-    let p = packing(cell, 2.0, &positions, &pairs, soft);
+    let p = packing(cell, &positions, &pairs, soft);
     (p, positions)
 }

@@ -140,6 +140,7 @@ fn indeterminacy_of_a_decorated_fcc_follows_eq_34() {
     }
     let n = p.beads.s.len();
     p.beads = isopack_core::Beads::at_rest(p.beads.s.clone());
+    p.contacts.sort_by_key(|c| (c.i, c.j));
     let net = Network::backbone(&p, &vec![true; n]).unwrap();
     let report = RigidityChecker::default().check(&net).unwrap();
     assert!(report.is_rigid(), "{report:?}");

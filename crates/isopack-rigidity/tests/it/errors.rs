@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
+use isopack_core::PackingError;
 use isopack_rigidity::{
     CheckParams, ContactModel, Network, RigidityChecker, RigidityError, Selection,
 };
@@ -38,23 +39,32 @@ fn bad_contacts_are_named() {
     nan.contacts[4].branch = DVec3::new(f64::NAN, 0.0, 0.0);
     assert!(matches!(
         Network::new(&nan, &law, &all),
-        Err(RigidityError::BadContact { contact: 4, .. })
+        Err(RigidityError::Packing(PackingError::NonFiniteContact {
+            contact: 4,
+            field: "branch",
+            ..
+        }))
     ));
     let mut out = p.clone();
     out.contacts[2].j = 99;
     assert!(matches!(
         Network::new(&out, &law, &all),
-        Err(RigidityError::BeadOutOfRange {
-            contact: 2,
-            bead: 99,
-            ..
-        })
+        Err(RigidityError::Packing(
+            PackingError::ContactBeadOutOfRange {
+                contact: 2,
+                j: 99,
+                ..
+            }
+        ))
     ));
     let mut own = p.clone();
     own.contacts[1].j = own.contacts[1].i;
     assert!(matches!(
         Network::new(&own, &law, &all),
-        Err(RigidityError::SelfContact { contact: 1, .. })
+        Err(RigidityError::Packing(PackingError::ContactOrientation {
+            contact: 1,
+            ..
+        }))
     ));
 }
 

@@ -10,6 +10,7 @@ use isopack_md::{random_loose_packing, Equilibrium, Md, MdParams, RunOutcome};
 use isopack_rigidity::{
     dense_rank, equilibrium_residual, Network, RigidityChecker, DEFAULT_RANK_TOLERANCE,
 };
+use isopack_structure::{Backbone, Threshold};
 
 /// Compresses a seeded gas at P = 1 to equilibrium (the paper's criteria),
 /// zeroing velocities once on the way so rattlers stop flying.
@@ -26,32 +27,17 @@ fn equilibrated(n: usize, mu: f64, seed: u64) -> Packing {
     md.packing()
 }
 
-/// Rattler removal of Sec. III E 1: drop beads with fewer than `min`
-/// force-carrying contacts until none is dropped.
-fn backbone(p: &Packing, min: usize) -> Vec<bool> {
-    let mut keep = vec![true; p.n()];
-    loop {
-        let mut count = vec![0; p.n()];
-        for c in p.contacts.iter().filter(|c| c.normal_force > 0.0) {
-            if keep[c.i as usize] && keep[c.j as usize] {
-                count[c.i as usize] += 1;
-                count[c.j as usize] += 1;
-            }
-        }
-        let before = keep.iter().filter(|&&k| k).count();
-        for (k, z) in keep.iter_mut().zip(&count) {
-            *k = *k && *z >= min;
-        }
-        if keep.iter().filter(|&&k| k).count() == before {
-            return keep;
-        }
-    }
+/// The backbone mask of Sec. III E 1, by `isopack_structure::Backbone` with
+/// the paper's threshold for the packing's friction.
+fn backbone(p: &Packing) -> Vec<bool> {
+    let threshold = Threshold::paper(p.material.friction());
+    Backbone::identify(p, threshold).unwrap().in_backbone
 }
 
 #[test]
 fn frictionless_md_backbone_is_rigid_and_nearly_isostatic() {
     let p = equilibrated(500, 0.0, 1);
-    let net = Network::backbone(&p, &backbone(&p, 4)).unwrap();
+    let net = Network::backbone(&p, &backbone(&p)).unwrap();
     // The MD engine's equilibrium, cross-checked through Gᵀf (eq. 15).
     let res = equilibrium_residual(&net, DVec3::ONE);
     assert!(res.max_force().unwrap().1 < 1e-4, "{:?}", res.max_force());
@@ -72,7 +58,7 @@ fn frictionless_md_backbone_is_rigid_and_nearly_isostatic() {
 #[test]
 fn frictional_md_backbone_has_only_divalent_mechanisms() {
     let p = equilibrated(500, 0.3, 2);
-    let keep = backbone(&p, 2);
+    let keep = backbone(&p);
     let net = Network::backbone(&p, &keep).unwrap();
     let res = equilibrium_residual(&net, DVec3::ONE);
     assert!(res.max_force().unwrap().1 < 1e-4);

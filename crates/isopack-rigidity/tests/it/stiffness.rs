@@ -23,7 +23,7 @@ fn energy_gradient(p: &Packing, law: &HertzMindlin, u: &[f64]) -> Vec<f64> {
         let (i, j) = (c.i as usize, c.j as usize);
         let r = (DVec3::ONE - eps) * c.branch + at(j) - at(i);
         let n_hat = r.normalize();
-        let force = law.normal_force(p.diameter - r.length());
+        let force = law.normal_force(1.0 - r.length());
         for a in 0..3 {
             grad[3 * i + a] += force * n_hat[a];
             grad[3 * j + a] -= force * n_hat[a];

@@ -1,6 +1,6 @@
 //! Rattler identification on hand-built networks with known answers.
 
-use isopack_core::{DVec3, Friction};
+use isopack_core::{DVec3, Friction, PackingError};
 use isopack_structure::{Backbone, StructureError, Threshold};
 
 use crate::common::{add_bead, fcc_at_contact, network};
@@ -22,10 +22,10 @@ fn fcc_crystal_has_no_rattler() {
 /// friction (two contacts suffice) only the dangling end 34 goes.
 fn fcc_with_chain(friction: Friction) -> isopack_core::Packing {
     let mut p = fcc_at_contact(2, friction);
-    let at = DVec3::splat(0.5);
-    add_bead(&mut p, at, &[(0, 1.0), (1, 1.0)]);
-    add_bead(&mut p, at, &[(32, 1.0), (2, 1.0), (3, 1.0)]);
-    add_bead(&mut p, at, &[(33, 1.0)]);
+    let at = |z| DVec3::new(0.5, 0.5, z);
+    add_bead(&mut p, at(0.5), &[(0, 1.0), (1, 1.0)]);
+    add_bead(&mut p, at(0.55), &[(32, 1.0), (2, 1.0), (3, 1.0)]);
+    add_bead(&mut p, at(0.6), &[(33, 1.0)]);
     p
 }
 
@@ -104,21 +104,28 @@ fn bad_contacts_are_errors_naming_the_contact() {
     );
     assert_eq!(
         Backbone::identify(&out, t),
-        Err(StructureError::ContactIndex {
-            contact: 1,
-            i: 1,
-            j: 3,
-            n: 3
-        })
+        Err(StructureError::Packing(
+            PackingError::ContactBeadOutOfRange {
+                contact: 1,
+                i: 1,
+                j: 3,
+                n: 3
+            }
+        ))
     );
     let nan = network(3, &[(0, 1, f64::NAN, DVec3::ZERO)], Friction::None);
-    assert_eq!(
+    assert!(matches!(
         Backbone::identify(&nan, t),
-        Err(StructureError::NonFiniteForce { contact: 0 })
-    );
+        Err(StructureError::Packing(
+            PackingError::NonFiniteNormalForce { contact: 0, .. }
+        ))
+    ));
     let own = network(3, &[(2, 2, 1.0, DVec3::ZERO)], Friction::None);
     assert!(matches!(
         Backbone::identify(&own, t),
-        Err(StructureError::ContactIndex { contact: 0, .. })
+        Err(StructureError::Packing(PackingError::ContactOrientation {
+            contact: 0,
+            ..
+        }))
     ));
 }

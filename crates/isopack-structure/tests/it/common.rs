@@ -43,7 +43,6 @@ pub fn fcc_at_contact(k: usize, friction: Friction) -> Packing {
     let contacts = contacts_within(&cell, &s, 1.0 + 1e-9, |_, _| 1.0);
     Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts,
         material: material(friction),
@@ -51,8 +50,8 @@ pub fn fcc_at_contact(k: usize, friction: Friction) -> Packing {
 }
 
 /// Adds a bead at `s` (its geometry is irrelevant to the network tests) with
-/// contacts to `partners`, normal force `normal` each; keeps contacts
-/// sorted.
+/// contacts to `partners`, normal force `normal` each, their branches the
+/// nearest-image separations; keeps contacts sorted.
 pub fn add_bead(packing: &mut Packing, s: DVec3, partners: &[(u32, f64)]) -> u32 {
     let b = packing.n() as u32;
     packing.beads.s.push(s);
@@ -65,10 +64,11 @@ pub fn add_bead(packing: &mut Packing, s: DVec3, partners: &[(u32, f64)]) -> u32
         column.push(DVec3::ZERO);
     }
     for &(other, normal_force) in partners {
+        let (i, j) = (other.min(b), other.max(b));
         packing.contacts.push(ContactRecord {
-            i: other.min(b),
-            j: other.max(b),
-            branch: DVec3::new(1.0, 0.0, 0.0),
+            i,
+            j,
+            branch: branch(&packing.cell, &packing.beads.s, i, j),
             normal_force,
             tangential: DVec3::ZERO,
         });
@@ -77,25 +77,37 @@ pub fn add_bead(packing: &mut Packing, s: DVec3, partners: &[(u32, f64)]) -> u32
     b
 }
 
-/// Beads at arbitrary positions joined by the given contacts `(i, j, N, T)`.
+/// The nearest-image separation of beads `i` and `j`, or any non-zero
+/// vector when one of them does not exist (tests of bad indices).
+fn branch(cell: &Cell, s: &[DVec3], i: u32, j: u32) -> DVec3 {
+    match (s.get(i as usize), s.get(j as usize)) {
+        (Some(&si), Some(&sj)) => cell.separation(si, sj),
+        _ => DVec3::X,
+    }
+}
+
+/// Beads at arbitrary positions joined by the given contacts `(i, j, N, T)`,
+/// sorted by (i, j).
 pub fn network(n: usize, contacts: &[(u32, u32, f64, DVec3)], friction: Friction) -> Packing {
-    let s = (0..n)
+    let s: Vec<DVec3> = (0..n)
         .map(|b| DVec3::new((b as f64 * 0.618).fract(), (b as f64 * 0.414).fract(), 0.5))
         .collect();
+    let cell = Cell::cubic(10.0).expect("valid");
+    let mut contacts = contacts.to_vec();
+    contacts.sort_by_key(|&(i, j, _, _)| (i, j));
     Packing {
-        cell: Cell::cubic(10.0).expect("valid"),
-        diameter: 1.0,
-        beads: Beads::at_rest(s),
         contacts: contacts
             .iter()
             .map(|&(i, j, normal_force, tangential)| ContactRecord {
                 i,
                 j,
-                branch: DVec3::X,
+                branch: branch(&cell, &s, i, j),
                 normal_force,
                 tangential,
             })
             .collect(),
+        cell,
+        beads: Beads::at_rest(s),
         material: material(friction),
     }
 }
@@ -104,7 +116,6 @@ pub fn network(n: usize, contacts: &[(u32, u32, f64, DVec3)], friction: Friction
 pub fn free_beads(cell: Cell, s: Vec<DVec3>) -> Packing {
     Packing {
         cell,
-        diameter: 1.0,
         beads: Beads::at_rest(s),
         contacts: Vec::new(),
         material: material(Friction::None),

@@ -218,9 +218,11 @@ fn hcp_packing_has_hcp_local_order() {
 
 #[test]
 fn isolated_beads_have_no_local_order() {
+    // The FCC at contact spread to twice its spacing: nearest distance 2a.
     let mut p = fcc_at_contact(3, Friction::None);
-    p.diameter = 0.5;
-    // dc = 1.2 diameters = 0.6 < nearest distance 1: no bond at all.
+    p.cell = Cell::new(2.0 * p.cell.lengths()).expect("valid");
+    p.contacts.clear();
+    // dc = 1.2a < nearest distance 2a: no bond at all.
     let order = bond_order(&p, BondOrderParams::paper(1.2)).expect("valid");
     assert_eq!(order.bonds_per_bead, 0.0);
     assert_eq!(order.global_q6, 0.0);
