@@ -1,6 +1,7 @@
 //! Tidy checks that keep `docs/ARCHITECTURE.md` true: the crate graph is the
-//! drawn DAG, faer stays inside isopack-rigidity, every crate is on the page,
-//! and every Rust file opens with a `//!` doc.
+//! drawn DAG, faer stays inside isopack-rigidity and postcard inside
+//! isopack-io, only io, prep and the tools write files, every crate is on
+//! the page, and every Rust file opens with a `//!` doc.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -14,13 +15,9 @@ fn root() -> PathBuf {
 fn crate_dependencies() -> BTreeMap<String, Vec<String>> {
     let mut out = BTreeMap::new();
     for entry in fs::read_dir(root().join("crates")).unwrap() {
-        let manifest = entry.unwrap().path().join("Cargo.toml");
-        let text = fs::read_to_string(&manifest).unwrap();
-        let name = text
-            .lines()
-            .find_map(|l| l.strip_prefix("name = "))
-            .map(|n| n.trim_matches('"').to_string())
-            .unwrap();
+        let dir = entry.unwrap().path();
+        let text = fs::read_to_string(dir.join("Cargo.toml")).unwrap();
+        let name = package_name(&dir);
         let mut deps = Vec::new();
         let mut in_deps = false;
         for line in text.lines() {
@@ -69,7 +66,7 @@ fn crate_graph_is_the_documented_dag() {
 }
 
 #[test]
-fn only_rigidity_uses_faer_and_only_io_and_prep_write_files() {
+fn only_rigidity_uses_faer_and_only_io_encodes_snapshots() {
     for (krate, deps) in crate_dependencies() {
         if deps.iter().any(|d| d == "faer") {
             assert_eq!(krate, "isopack-rigidity", "{krate} depends on faer");
@@ -78,6 +75,64 @@ fn only_rigidity_uses_faer_and_only_io_and_prep_write_files() {
             assert_eq!(krate, "isopack-io", "{krate} encodes snapshots itself");
         }
     }
+}
+
+/// Calls that create, change or remove files or folders.
+const FILE_WRITES: [&str; 10] = [
+    "fs::write",
+    "File::create",
+    "OpenOptions",
+    "fs::rename",
+    "fs::create_dir",
+    "fs::remove_",
+    "fs::copy",
+    "fs::hard_link",
+    "fs::set_permissions",
+    "File::options",
+];
+
+/// The packages whose library code may write files: io (snapshots, dumps,
+/// tables), prep (its cache folder), and the command-line tools.
+const FILE_WRITERS: [&str; 4] = ["isopack-io", "isopack-prep", "xtask", "isopack-cli"];
+
+/// Package name of the manifest in `dir`.
+fn package_name(dir: &Path) -> String {
+    let text = fs::read_to_string(dir.join("Cargo.toml")).unwrap();
+    text.lines()
+        .find_map(|l| l.strip_prefix("name = "))
+        .map(|n| n.trim_matches('"').to_string())
+        .unwrap()
+}
+
+#[test]
+fn only_io_prep_and_the_tools_write_files() {
+    let mut packages: Vec<PathBuf> = fs::read_dir(root().join("crates"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    packages.extend([root().join("xtask"), root()]);
+    let mut offenders = Vec::new();
+    for dir in packages {
+        let name = package_name(&dir);
+        if FILE_WRITERS.contains(&name.as_str()) {
+            continue;
+        }
+        let mut files = Vec::new();
+        rust_files(&dir.join("src"), &mut files);
+        for f in files {
+            let text = fs::read_to_string(&f).unwrap();
+            let code = text.lines().filter(|l| !l.trim_start().starts_with("//"));
+            for (line, call) in code.flat_map(|l| FILE_WRITES.iter().map(move |c| (l, c))) {
+                if line.contains(call) {
+                    offenders.push(format!("{name}: {}: {}", f.display(), line.trim()));
+                }
+            }
+        }
+    }
+    assert!(
+        offenders.is_empty(),
+        "file writes outside {FILE_WRITERS:?}: {offenders:#?}"
+    );
 }
 
 #[test]
@@ -104,29 +159,25 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// Every Rust file of the workspace (sources, tests, benches, examples)
+/// says what it is in a `//!` opening.
 #[test]
-fn every_library_file_opens_with_a_doc_comment() {
+fn every_rust_file_opens_with_a_doc_comment() {
     let mut files = Vec::new();
-    rust_files(&root().join("crates"), &mut files);
-    rust_files(&root().join("xtask"), &mut files);
-    let mut missing = Vec::new();
-    for f in files {
-        // Module files inside src/ may open with `use` when lib.rs documents
-        // them; the crate roots, tests and benches must say what they are.
-        let is_root = f.ends_with("src/lib.rs") || f.ends_with("src/main.rs");
-        let is_target = f
-            .components()
-            .any(|c| c.as_os_str() == "tests" || c.as_os_str() == "benches");
-        if !(is_root || is_target) {
-            continue;
-        }
-        let text = fs::read_to_string(&f).unwrap();
-        if !text.trim_start().starts_with("//!") {
-            missing.push(f.display().to_string());
-        }
+    for dir in ["crates", "xtask", "src", "tests"] {
+        rust_files(&root().join(dir), &mut files);
     }
+    let missing: Vec<String> = files
+        .iter()
+        .filter(|f| {
+            let text = fs::read_to_string(f).unwrap();
+            !text.trim_start().starts_with("//!")
+        })
+        .map(|f| f.display().to_string())
+        .collect();
     assert!(
         missing.is_empty(),
-        "files without a //! opening: {missing:#?}"
+        "{} files without a //! opening: {missing:#?}",
+        missing.len()
     );
 }

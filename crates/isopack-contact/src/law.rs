@@ -1,3 +1,5 @@
+//! The Hertz–Mindlin contact law of one contact (eqs. 1–5, App. A, B).
+
 use glam::DVec3;
 use isopack_core::{Friction, Material};
 use serde::{Deserialize, Serialize};

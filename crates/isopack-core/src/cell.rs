@@ -1,3 +1,5 @@
+//! The periodic rectangular cell (Sec. II B).
+
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 

@@ -1,3 +1,5 @@
+//! The error of a parameter that failed validation.
+
 use thiserror::Error;
 
 /// A parameter that failed validation. Names the field and the offending

@@ -1,3 +1,5 @@
+//! The FCC start of every procedure.
+
 use glam::DVec3;
 
 use crate::{Cell, ParamError};

@@ -1,3 +1,5 @@
+//! Material parameters in reduced units: κ (eq. 21), ν, µ, ζ.
+
 use serde::{Deserialize, Serialize};
 
 use crate::ParamError;

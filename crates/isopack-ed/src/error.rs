@@ -1,3 +1,5 @@
+//! The error of the event-driven engine.
+
 use isopack_core::ParamError;
 use thiserror::Error;
 

@@ -1,3 +1,6 @@
+//! Measurements over an event-driven run: the collisional pressure and
+//! the run report.
+
 use crate::HardSpheres;
 
 /// Pressure from the collisional virial, accumulated over segments of a run

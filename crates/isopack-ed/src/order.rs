@@ -1,3 +1,5 @@
+//! The FCC order parameter that tells when the crystal has melted.
+
 use glam::DVec3;
 
 /// Miller indices of the seven independent shortest reciprocal vectors of the

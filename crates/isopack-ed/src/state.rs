@@ -1,3 +1,6 @@
+//! A hard-sphere configuration at one time, and its rescaling to unit
+//! diameter for MD.
+
 use glam::DVec3;
 use isopack_core::Cell;
 

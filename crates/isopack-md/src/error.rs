@@ -1,3 +1,5 @@
+//! The error of the MD engine: parameters, packing, neighbour list, steps.
+
 use glam::DVec3;
 use isopack_core::ParamError;
 use thiserror::Error;

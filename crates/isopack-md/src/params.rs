@@ -1,3 +1,6 @@
+//! The parameters of an MD run: time step, stress or cell control,
+//! external forces and their checks.
+
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
 use isopack_core::{Material, ParamError};

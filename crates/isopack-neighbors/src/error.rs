@@ -1,3 +1,5 @@
+//! The error of the neighbour search.
+
 use thiserror::Error;
 
 /// Why a neighbour list could not be made. Each variant names the offending

@@ -1,3 +1,6 @@
+//! The spatial (Morton) order of beads for cache locality and the
+//! permutations that apply it.
+
 use glam::DVec3;
 use isopack_core::Cell;
 

@@ -1,3 +1,5 @@
+//! One pair of the Verlet half list and its periodic image.
+
 use glam::DVec3;
 
 /// One neighbour pair of the half list, `i < j`.

@@ -1,3 +1,6 @@
+//! The Verlet half list: its build, its validity test after bead moves and
+//! box deformation, and its CSR rows.
+
 use glam::DVec3;
 use isopack_core::Cell;
 

@@ -1,3 +1,5 @@
+//! Cache keys of the pipeline's steps, with the engines' numerics revision.
+
 use serde::Serialize;
 
 /// Revision of the engines' numerics, part of every first step's key: bump it

@@ -1,3 +1,6 @@
+//! The paper's preparation procedures as lists of steps (Sec. III B 2,
+//! IV B).
+
 use std::fmt;
 use std::str::FromStr;
 

@@ -1,3 +1,5 @@
+//! The force distribution P(f) (Figs. 2, 11) and power-law fits (eq. 32).
+
 use isopack_core::{Packing, ParamError};
 use serde::Serialize;
 

@@ -1,3 +1,5 @@
+//! Reduced moments Z(α) of the normal forces (eq. 30).
+
 use isopack_core::ContactRecord;
 use serde::Serialize;
 

@@ -1,3 +1,5 @@
+//! Triangles and tetrahedra of the backbone contact graph (Sec. III F 3).
+
 use isopack_core::Packing;
 use serde::Serialize;
 

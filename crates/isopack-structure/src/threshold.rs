@@ -1,3 +1,6 @@
+//! The rule that tells force-carrying contacts and rattlers apart
+//! (Sec. III E 1, IV B).
+
 use isopack_core::{Friction, ParamError};
 use serde::Serialize;
 

@@ -1,3 +1,6 @@
+//! Linked cells in fractional coordinates with ghost cells, and the pair
+//! search over them (portable, AVX2 and AVX-512 kernels).
+
 use std::ops::Range;
 
 use glam::DVec3;
