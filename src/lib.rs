@@ -15,7 +15,10 @@
 //! - [`rigidity`]: rigidity and stiffness matrices, floppy modes, h and k.
 //! - [`io`]: snapshots and LAMMPS dumps.
 //! - [`prep`]: the paper's preparation procedures as cached steps.
+//! - [`analysis`]: packing → backbone → metrics → rigidity, the paper's
+//!   reference values, Table IV.
 
+pub use isopack_analysis as analysis;
 pub use isopack_contact as contact;
 pub use isopack_core as types;
 pub use isopack_ed as ed;

@@ -52,6 +52,12 @@ fn allowed(krate: &str) -> &'static [&'static str] {
         "isopack-md" => &["isopack-core", "isopack-contact", "isopack-neighbors"],
         "isopack-rigidity" => &["isopack-core", "isopack-contact"],
         "isopack-prep" => &["isopack-core", "isopack-ed", "isopack-md", "isopack-io"],
+        "isopack-analysis" => &[
+            "isopack-core",
+            "isopack-contact",
+            "isopack-structure",
+            "isopack-rigidity",
+        ],
         other => panic!("crate {other} is not in the architecture's DAG: add it to docs/ARCHITECTURE.md and here"),
     }
 }

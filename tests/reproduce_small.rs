@@ -5,18 +5,16 @@
 //! isostatic A state from the loose, frictional D state (Table IV:
 //! z* = 6.07 vs 4.55, Φ = 0.637 vs 0.592; Sec. IV D: h/N*_f = 0.141 in D).
 
+use isopack::analysis::{analyse, AnalysisParams, RigiditySummary};
 use isopack::contact::HertzMindlin;
 use isopack::prep::{Pipeline, Procedure, State, StepOutcome};
-use isopack::rigidity::{
-    equilibrium_residual, CheckParams, ContactModel, Indeterminacy, Network, RigidityChecker,
-    Selection,
-};
+use isopack::rigidity::{equilibrium_residual, ContactModel, Network, Selection};
 use isopack::structure::NetworkMetrics;
 use isopack::types::{DVec3, Packing};
 
 struct Prepared {
     metrics: NetworkMetrics,
-    counts: Indeterminacy,
+    rigidity: RigiditySummary,
 }
 
 fn prepare(state: State) -> Prepared {
@@ -41,26 +39,30 @@ fn prepare(state: State) -> Prepared {
         ref other => panic!("last step of {state} is not MD: {other:?}"),
     }
     check_equilibrium_independently(&packing);
-    let (backbone, metrics) = NetworkMetrics::of_packing(&packing).unwrap();
-    let law = HertzMindlin::new(&packing.material);
-    let selection = Selection::backbone(&backbone.in_backbone, ContactModel::of(&law))
-        .keep_contacts(&backbone.contacts, packing.contacts.len())
-        .unwrap();
-    let net = Network::new(&packing, &law, &selection).unwrap();
-    let report = RigidityChecker::new(CheckParams::default())
-        .unwrap()
-        .check(&net)
-        .unwrap();
-    report
-        .require_rigid()
-        .unwrap_or_else(|e| panic!("state {state}: backbone is floppy: {e}"));
-    let counts = report.indeterminacy(&net).unwrap();
-    // Eq. 19 on the backbone: N_f + h = rows + k.
-    assert_eq!(
-        counts.dofs + counts.self_stresses,
-        report.rows + counts.mechanisms
+    let analysis = analyse(&packing, &AnalysisParams::default()).unwrap();
+    let rigidity = analysis
+        .rigidity
+        .expect("the default analysis checks rigidity");
+    assert!(
+        rigidity.rigid,
+        "state {state}: backbone is floppy at bead {:?}",
+        rigidity.failing_bead
     );
-    Prepared { metrics, counts }
+    // Eq. 19 on the backbone: N_f + h = rows + k, rows = 3Nc with friction.
+    let nc = analysis.backbone.contacts.len();
+    let rows = if packing.material.friction().is_frictional() {
+        3 * nc
+    } else {
+        nc
+    };
+    assert_eq!(
+        rigidity.dofs + rigidity.h.unwrap(),
+        rows + rigidity.k.unwrap()
+    );
+    Prepared {
+        metrics: analysis.metrics,
+        rigidity,
+    }
 }
 
 /// The MD engine's equilibrium, recomputed from the packing's contact forces
@@ -81,7 +83,10 @@ fn check_equilibrium_independently(packing: &Packing) {
 
 #[test]
 fn state_a_is_dense_isostatic_and_rigid() {
-    let Prepared { metrics: m, counts } = prepare(State::A);
+    let Prepared {
+        metrics: m,
+        rigidity,
+    } = prepare(State::A);
     let z_star = m.z_star.unwrap();
     assert!(z_star > 5.9 && z_star < 6.3, "z* = {z_star}");
     assert!(
@@ -92,12 +97,16 @@ fn state_a_is_dense_isostatic_and_rigid() {
     assert_eq!(m.x2, 0.0, "no divalent bead without friction");
     assert!(m.x0 < 0.06, "x0 = {}", m.x0);
     // Isostatic up to a handful of extra contacts (Sec. III E 3).
-    assert!(counts.h_per_dof() < 0.03, "h/N_f = {}", counts.h_per_dof());
+    let h_per_dof = rigidity.h_per_dof.unwrap();
+    assert!(h_per_dof < 0.03, "h/N_f = {h_per_dof}");
 }
 
 #[test]
 fn state_d_is_loose_hyperstatic_and_rigid_but_for_rollings() {
-    let Prepared { metrics: m, counts } = prepare(State::D);
+    let Prepared {
+        metrics: m,
+        rigidity,
+    } = prepare(State::D);
     let z_star = m.z_star.unwrap();
     assert!(z_star < 5.0 && z_star > 4.0, "z* = {z_star}");
     assert!(
@@ -109,14 +118,7 @@ fn state_d_is_loose_hyperstatic_and_rigid_but_for_rollings() {
     let m1 = m.forces.m1.unwrap();
     assert!(m1 > 0.05 && m1 < 0.3, "friction is mobilised, M1 = {m1}");
     // Sec. IV D 3: h/N*_f = 0.141 and z0 = 3.54 at n = 4000.
-    assert!(
-        counts.h_per_dof() > 0.08 && counts.h_per_dof() < 0.2,
-        "h/N*_f = {}",
-        counts.h_per_dof()
-    );
-    assert!(
-        counts.z0() > 3.3 && counts.z0() < 3.8,
-        "z0 = {}",
-        counts.z0()
-    );
+    let (h_per_dof, z0) = (rigidity.h_per_dof.unwrap(), rigidity.z0.unwrap());
+    assert!(h_per_dof > 0.08 && h_per_dof < 0.2, "h/N*_f = {h_per_dof}");
+    assert!(z0 > 3.3 && z0 < 3.8, "z0 = {z0}");
 }

@@ -9,7 +9,7 @@ use serde::Serialize;
 /// runs quench a stalled kinetic energy (`Equilibrium::stall_window`); 6:
 /// the stall window no longer needs the forces balanced throughout; 7: the
 /// neighbour list keeps its rows in search order (contact order changes).
-const ENGINE_REVISION: u32 = 7;
+pub const ENGINE_REVISION: u32 = 7;
 
 /// Cache key of a step: FNV-1a (64 bit) over the parent's key (for the first
 /// step, [`ENGINE_REVISION`]), the sample seed and the step's JSON encoding.

@@ -23,7 +23,7 @@ mod error;
 mod procedure;
 mod run;
 
-pub use cache::step_key;
+pub use cache::{step_key, ENGINE_REVISION};
 pub use error::PrepError;
 pub use procedure::{Procedure, State, Step};
 pub use run::{Event, Pipeline, StepOutcome, StepRecord};

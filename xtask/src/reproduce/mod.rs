@@ -1,10 +1,8 @@
 //! `cargo xtask reproduce-table-iv`: prepares the paper's states with
-//! isopack-prep, measures them with isopack-structure and prints Table IV
+//! isopack-prep, measures them with isopack-analysis and prints Table IV
 //! beside the paper's values.
 
 mod progress;
-mod rigidity;
-mod table;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -12,14 +10,12 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use clap::Args;
+use isopack_analysis::{analyse, Analysis, AnalysisParams, RunInfo, RunProvenance, TableIv};
 use isopack_core::{fcc_edge_cells, Packing};
-use isopack_prep::{Pipeline, Procedure, State, StepOutcome, StepRecord};
-use isopack_structure::NetworkMetrics;
+use isopack_prep::{Pipeline, Procedure, State, StepOutcome, StepRecord, ENGINE_REVISION};
 use rayon::prelude::*;
 
 use progress::Bars;
-use rigidity::RigiditySummary;
-use table::{Column, RunInfo, StateResult};
 
 /// Options of `reproduce-table-iv`.
 #[derive(Args, Debug)]
@@ -57,8 +53,7 @@ struct Sample {
     index: usize,
     packing: Packing,
     records: Vec<StepRecord>,
-    metrics: NetworkMetrics,
-    rigidity: RigiditySummary,
+    analysis: Analysis,
 }
 
 /// Runs the task.
@@ -75,6 +70,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         bail!("--samples must be at least 1");
     }
     let states = parse_states(&args.states)?;
+    let seeds: Vec<u64> = (0..samples).map(|k| args.seed + k as u64).collect();
+    let provenance = RunProvenance::capture(seeds, ENGINE_REVISION);
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
@@ -102,17 +99,14 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
                     .run(&procedure, seed, &mut |event| bar.event(&event))
                     .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
                 bar.finish();
-                let (backbone, metrics) = NetworkMetrics::of_packing(&packing)
-                    .with_context(|| format!("metrics of state {state}, sample {index}"))?;
-                let rigidity = rigidity::check(&packing, &backbone)
-                    .with_context(|| format!("rigidity of state {state}, sample {index}"))?;
+                let analysis = analyse(&packing, &AnalysisParams::default())
+                    .with_context(|| format!("analysis of state {state}, sample {index}"))?;
                 Ok(Sample {
                     state,
                     index,
                     packing,
                     records,
-                    metrics,
-                    rigidity,
+                    analysis,
                 })
             })
             .collect()
@@ -122,7 +116,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let wall = start.elapsed().as_secs_f64();
 
     for s in &finished {
-        write_sample(&args.out, s)?;
+        write_sample(&args.out, s, &provenance)?;
     }
     let info = RunInfo {
         n,
@@ -133,10 +127,13 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             .map(|s| (s.to_string(), s.material().kappa()))
             .collect(),
     };
-    let results = collect(&finished);
-    let mut md = table::markdown(&info, &results);
+    let table = TableIv {
+        info,
+        states: collect(&finished),
+    };
+    let mut md = table.markdown(&provenance);
     md.push_str(&sample_lines(&finished));
-    let json = table::json(&info, &results);
+    let json = table.json(&provenance);
     isopack_io::write_text(args.out.join("table-iv.md"), &md)?;
     isopack_io::write_text(
         args.out.join("table-iv.json"),
@@ -161,25 +158,13 @@ fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     Ok(states)
 }
 
-/// Per-state columns of Table IV from the samples' metrics. Columns a
-/// metric could not give (no backbone contact, say) stay absent.
-fn collect(samples: &[Sample]) -> BTreeMap<String, StateResult> {
-    let mut out: BTreeMap<String, StateResult> = BTreeMap::new();
+/// Per-state results of Table IV from the samples' analyses.
+fn collect(samples: &[Sample]) -> BTreeMap<String, isopack_analysis::StateResult> {
+    let mut out: BTreeMap<String, isopack_analysis::StateResult> = BTreeMap::new();
     for s in samples {
-        let m = &s.metrics;
-        let entry = out.entry(s.state.to_string()).or_default();
-        let mut push = |col: Column, v: Option<f64>| {
-            if let Some(v) = v {
-                entry.values.entry(col).or_default().push(v);
-            }
-        };
-        push(Column::Phi, Some(m.solid_fraction));
-        push(Column::ZStar, m.z_star);
-        push(Column::X0, Some(m.x0));
-        push(Column::X2, Some(m.x2));
-        push(Column::Z2, m.z2);
-        push(Column::M1, m.forces.m1);
-        push(Column::M2, m.forces.m2);
+        out.entry(s.state.to_string())
+            .or_default()
+            .push(&s.analysis);
     }
     out
 }
@@ -206,17 +191,23 @@ fn sample_lines(samples: &[Sample]) -> String {
                     (true, q) => format!("equilibrium ({q} quench)"),
                     (false, _) => "TIME LIMIT (not equilibrated)".to_string(),
                 };
-                let r = &s.rigidity;
-                let rigid = match (r.rigid, r.failing_bead) {
-                    (true, _) => "rigid".to_string(),
-                    (false, Some(b)) => format!("FLOPPY (bead {b})"),
-                    (false, None) => "FLOPPY".to_string(),
+                let r = s.analysis.rigidity.as_ref();
+                let rigid = match r.map(|r| (r.rigid, r.failing_bead)) {
+                    Some((true, _)) => "rigid".to_string(),
+                    Some((false, Some(b))) => format!("FLOPPY (bead {b})"),
+                    Some((false, None)) => "FLOPPY".to_string(),
+                    None => "not checked".to_string(),
                 };
                 let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
                 let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
                 out.push_str(&format!(
                     "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
-                    s.state, s.index, opt(r.k), opt(r.h), optf(r.h_per_dof), optf(r.z0)
+                    s.state,
+                    s.index,
+                    opt(r.and_then(|r| r.k)),
+                    opt(r.and_then(|r| r.h)),
+                    optf(r.and_then(|r| r.h_per_dof)),
+                    optf(r.and_then(|r| r.z0))
                 ));
             }
         }
@@ -225,12 +216,16 @@ fn sample_lines(samples: &[Sample]) -> String {
 }
 
 /// Dumps of the final packing and its metrics as JSON.
-fn write_sample(out: &Path, s: &Sample) -> anyhow::Result<()> {
+fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::Result<()> {
     let stem = format!("{}-{}", s.state, s.index);
     isopack_io::write_lammps_dump(out.join(format!("{stem}.dump")), &s.packing, 0)?;
     isopack_io::write_lammps_contacts(out.join(format!("{stem}.contacts.dump")), &s.packing, 0)?;
-    let json =
-        serde_json::json!({"metrics": s.metrics, "rigidity": s.rigidity, "steps": s.records});
+    let json = serde_json::json!({
+        "metrics": s.analysis.metrics,
+        "rigidity": s.analysis.rigidity,
+        "steps": s.records,
+        "provenance": provenance,
+    });
     isopack_io::write_text(
         out.join(format!("{stem}.json")),
         &serde_json::to_string_pretty(&json)?,

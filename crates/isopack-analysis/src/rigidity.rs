@@ -1,14 +1,16 @@
 //! The backbone's floppy-mode check and degrees of indeterminacy (Sec. II C,
-//! IV D 2–3, eqs. 19, 34, 35) for each final packing.
+//! IV D 2–3, eqs. 19, 34, 35), summarised for tables.
 
 use isopack_contact::HertzMindlin;
 use isopack_core::Packing;
-use isopack_rigidity::{CheckParams, ContactModel, Network, RigidityChecker, Selection, Verdict};
+use isopack_rigidity::{
+    CheckParams, ContactModel, Network, RigidityChecker, RigidityError, Selection, Verdict,
+};
 use isopack_structure::Backbone;
 use serde::Serialize;
 
 /// What the rigidity check says of one backbone.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RigiditySummary {
     /// K(1) with the trivial and divalent-rolling mechanisms impeded is
     /// positive definite.
@@ -32,12 +34,16 @@ pub struct RigiditySummary {
 }
 
 /// Runs the check on the force-carrying backbone of `packing`.
-pub fn check(packing: &Packing, backbone: &Backbone) -> anyhow::Result<RigiditySummary> {
+pub(crate) fn check(
+    packing: &Packing,
+    backbone: &Backbone,
+    params: CheckParams,
+) -> Result<RigiditySummary, RigidityError> {
     let law = HertzMindlin::new(&packing.material);
     let selection = Selection::backbone(&backbone.in_backbone, ContactModel::of(&law))
         .keep_contacts(&backbone.contacts, packing.contacts.len())?;
     let net = Network::new(packing, &law, &selection)?;
-    let report = RigidityChecker::new(CheckParams::default())?.check(&net)?;
+    let report = RigidityChecker::new(params)?.check(&net)?;
     let counts = report.indeterminacy(&net);
     Ok(RigiditySummary {
         rigid: report.is_rigid(),
