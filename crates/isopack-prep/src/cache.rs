@@ -1,3 +1,5 @@
+//! Cache keys: a hash of everything that produced a step's output.
+
 use serde::Serialize;
 
 /// Revision of the engines' numerics, part of every first step's key: bump it

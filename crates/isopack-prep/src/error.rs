@@ -1,3 +1,5 @@
+//! What can go wrong while preparing a packing.
+
 use std::path::PathBuf;
 
 use thiserror::Error;
@@ -31,6 +33,19 @@ pub enum PrepError {
         path: PathBuf,
         /// What failed.
         source: isopack_io::IoError,
+    },
+    /// The dilation of a C preparation left two beads overlapping as hard
+    /// spheres (the input's overlaps exceed 1 − 1/λ).
+    #[error("step `mix`: dilation by λ = {dilation} leaves beads {i} and {j} overlapping (centre distance {distance} a < 1 a); the input's overlaps need a larger λ")]
+    StillOverlapping {
+        /// Dilation factor λ.
+        dilation: f64,
+        /// First bead.
+        i: usize,
+        /// Second bead.
+        j: usize,
+        /// Their centre distance after dilation, in a.
+        distance: f64,
     },
     /// A step record could not be encoded.
     #[error("step record: {0}")]

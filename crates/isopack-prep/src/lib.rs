@@ -1,18 +1,31 @@
-//! The preparation procedures of Agnolin & Roux (2007), Sec. III B 2 and
-//! IV B, as chains of cached, resumable, reproducible steps.
+//! The preparation procedures of Agnolin & Roux (2007), Sec. III B 2, IV B
+//! and IV D 6, as chains of cached, resumable, reproducible steps.
 //!
 //! What it does: a [`Procedure`] is a list of [`Step`]s (melt an FCC crystal
-//! into a gas with event-driven dynamics, compress with stress-controlled MD
-//! to equilibrium, ...). Each step is a pure function of its parameters, the
-//! sample seed and its input packing; [`Pipeline::run`] names each step's
-//! output by a hash of that whole chain and keeps it in a cache directory as
-//! a snapshot, so a pipeline that is stopped resumes from the last finished
+//! into a gas with event-driven dynamics, grow it by Lubachevsky–Stillinger,
+//! lower µ, dilate and mix, compress with stress-controlled MD to
+//! equilibrium). Each step is a pure function of its parameters, the sample
+//! seed and its input packing; [`Pipeline::run`] names each step's output by
+//! a hash of that whole chain and keeps it in a cache directory as a
+//! snapshot, so a pipeline that is stopped resumes from the last finished
 //! step and a finished step is never redone.
 //!
-//! States implemented: the gas; A (µ = 0, κ = 39000, Sec. III B 2); D
-//! (µ = 0.3, κ = 181000, I ≤ 1e-3, Sec. IV B). Adding B, C, A' or Z is a new
-//! [`Step`] variant (lower µ, dilate and mix, LS compression) and a new
-//! procedure constructor.
+//! States ([`State`]), with κ of eq. 21 and the inertia-number cap of
+//! eq. 23:
+//! - A: gas → MD, µ = 0, 10 kPa (κ ≃ 39000), no cap (Sec. III B 2);
+//! - A': gas → LS growth from Φ = 0.45 to 0.61 at 1e-2 of the r.m.s.
+//!   velocity → MD as A (Sec. III B 2);
+//! - B: D's packing → µ lowered to 0.02, tangential forces projected onto
+//!   the new cone ([`lower_friction`]) → MD at 1 kPa, I ≤ 1e-4 (Sec. IV B 2);
+//! - C: A's packing → coordinates × 1.005 ([`dilate`]) → 50 elastic
+//!   collisions per bead at constant volume → MD, µ = 0.3, 10 kPa, no cap
+//!   (Sec. IV B 3);
+//! - D: gas → MD, µ = 0.3, 1 kPa (κ ≃ 181000), I ≤ 1e-3 (Sec. IV B);
+//! - Z: gas → MD as D with µ = ∞ (Sec. IV D 6).
+//!
+//! Every MD stage runs to the equilibrium criteria of Sec. III B 2 / IV B.
+//! B and C start with D's and A's steps, so their cache keys chain from the
+//! same entries and a run building both builds D (or A) once.
 //!
 //! What it does not: no analysis of the packings (isopack-structure), no
 //! printing. Files are touched only through isopack-io, in the cache
@@ -20,10 +33,17 @@
 
 mod cache;
 mod error;
+mod outcome;
 mod procedure;
 mod run;
+mod state;
+mod steps;
+mod transform;
 
 pub use cache::step_key;
 pub use error::PrepError;
-pub use procedure::{Procedure, State, Step};
-pub use run::{Event, Pipeline, StepOutcome, StepRecord};
+pub use outcome::{Collisions, LsInterval, StepOutcome};
+pub use procedure::{Procedure, Step};
+pub use run::{Event, Pipeline, StepRecord};
+pub use state::State;
+pub use transform::{dilate, lower_friction};

@@ -1,19 +1,27 @@
-use std::fmt;
-use std::str::FromStr;
+//! Steps and the paper's procedures as lists of steps.
 
-use isopack_core::{fcc_edge_cells, Friction, GlassSi, Material, ParamError};
+use isopack_core::{fcc_edge_cells, Friction, Material, ParamError};
 use serde::{Deserialize, Serialize};
+
+use crate::State;
 
 /// Solid fraction of the granular gas every procedure starts from (FCC at
 /// Φ = 0.45, below freezing, Sec. III B 2).
 const GAS_SOLID_FRACTION: f64 = 0.45;
-/// Damping level of all the paper's MD stages (Sec. II A).
-const ZETA: f64 = 0.98;
-/// Friction coefficient of glass beads (Sec. II A).
-const GLASS_MU: f64 = 0.3;
+/// Lubachevsky–Stillinger growth rate of A', in units of the r.m.s. velocity
+/// (Sec. III B 2: "started as 1e-2").
+const LS_GROWTH_RATE: f64 = 1e-2;
+/// Solid fraction at which the LS growth of A' stops (Sec. III B 2).
+const LS_TARGET_SOLID_FRACTION: f64 = 0.61;
+/// Dilation factor λ of C (Sec. IV B 3).
+const C_DILATION: f64 = 1.005;
+/// Collisions per bead, 2 N_coll / n, of C's mixing stage (Sec. IV B 3).
+const C_COLLISIONS_PER_BEAD: f64 = 50.0;
 
 /// One stage of a preparation procedure. Its serde encoding is part of the
-/// cache key, so every parameter that changes the result is a field.
+/// cache key, so every parameter that changes the result is a field. New
+/// variants go at the end: the encoding of the existing ones (and so the keys
+/// of cached A and D steps) must not change.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Step {
     /// FCC crystal of `n = 4k³` beads at solid fraction `phi`, Maxwell
@@ -39,6 +47,35 @@ pub enum Step {
         /// Time limit, in τ.
         max_time: f64,
     },
+    /// Lubachevsky–Stillinger growth (isopack-ed, A', Sec. III B 2): the
+    /// input's beads get Maxwell velocities (seeded from the sample seed),
+    /// their diameters grow at `growth_rate` times the r.m.s. velocity under
+    /// the LS collision rule until Φ = `target_solid_fraction`; then the
+    /// cell is rescaled to a = 1 and the velocities set to zero.
+    LsCompress {
+        /// dσ/dt in units of the r.m.s. velocity (paper: 1e-2).
+        growth_rate: f64,
+        /// Φ at which the growth stops (paper: 0.61).
+        target_solid_fraction: f64,
+    },
+    /// The friction coefficient lowered to `friction` (B, Sec. IV B 2): each
+    /// stored tangential force is projected onto the new Coulomb cone,
+    /// ‖T‖ ≤ µN, keeping its direction ([`crate::lower_friction`]).
+    LowerFriction {
+        /// The new friction (at most the input's).
+        friction: Friction,
+    },
+    /// Dilation and mixing (C, Sec. IV B 3): all coordinates multiplied by
+    /// `dilation` ([`crate::dilate`]), Maxwell velocities (seeded from the
+    /// sample seed), event-driven elastic collisions at constant volume
+    /// until `collisions_per_bead` (2 N_coll / n) more on average, then
+    /// velocities set to zero.
+    Mix {
+        /// Dilation factor λ ≥ 1 (paper: 1.005; its check: 1.01).
+        dilation: f64,
+        /// Collisions per bead, 2 N_coll / n (paper: 50; its check: 0).
+        collisions_per_bead: f64,
+    },
 }
 
 impl Step {
@@ -47,6 +84,9 @@ impl Step {
         match self {
             Step::Gas { .. } => "gas",
             Step::Compress { .. } => "compress",
+            Step::LsCompress { .. } => "ls-compress",
+            Step::LowerFriction { .. } => "lower-friction",
+            Step::Mix { .. } => "mix",
         }
     }
 
@@ -54,62 +94,22 @@ impl Step {
     pub fn needs_input(&self) -> bool {
         !matches!(self, Step::Gas { .. })
     }
-}
 
-/// The states of Table IV that have a procedure so far.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum State {
-    /// Frictionless, compressed from the gas at 10 kPa (κ ≃ 39000).
-    A,
-    /// µ = 0.3, compressed from the gas at 1 kPa (κ ≃ 181000), I ≤ 1e-3.
-    D,
-}
-
-impl State {
-    /// Every implemented state, in table order.
-    pub const ALL: [State; 2] = [State::A, State::D];
-
-    /// Material of the state's compression stage: glass at the state's
-    /// pressure (κ from E = 70 GPa, ν = 0.3, eq. 21), ζ = 0.98.
-    pub fn material(self) -> Material {
-        let (pressure_pa, mu) = match self {
-            State::A => (1e4, 0.0),
-            State::D => (1e3, GLASS_MU),
-        };
-        let friction = Friction::from_mu(mu).expect("µ of the paper's states is valid");
-        Material::from_si(&GlassSi::glass(pressure_pa), friction, ZETA)
-            .expect("the paper's glass parameters are valid")
-    }
-
-    /// Inertia-number cap of the compression (eq. 23): none for A (the paper
-    /// compresses A freely; it reaches its density in a few tens of τ),
-    /// 1e-3 for D (Sec. IV B).
-    pub fn max_inertia_number(self) -> Option<f64> {
-        match self {
-            State::A => None,
-            State::D => Some(1e-3),
+    /// The compression that ends `state`'s procedure.
+    fn compress(state: State, max_time: f64) -> Step {
+        Step::Compress {
+            material: state.material(),
+            max_inertia_number: state.max_inertia_number(),
+            max_time,
         }
     }
-}
 
-impl fmt::Display for State {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            State::A => "A",
-            State::D => "D",
-        })
-    }
-}
-
-impl FromStr for State {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim() {
-            "A" | "a" => Ok(State::A),
-            "D" | "d" => Ok(State::D),
-            "B" | "C" | "b" | "c" => Err(format!("state `{s}` has no procedure yet (A and D do)")),
-            _ => Err(format!("unknown state `{s}` (known: A, D)")),
+    /// The gas, recording the material of `state`.
+    fn gas(state: State, n: usize) -> Step {
+        Step::Gas {
+            n,
+            phi: GAS_SOLID_FRACTION,
+            material: state.material(),
         }
     }
 }
@@ -125,8 +125,37 @@ pub struct Procedure {
 
 impl Procedure {
     /// The paper's procedure for `state` with `n` beads (n = 4k³) and a time
-    /// limit `max_time` (in τ) on the compression.
+    /// limit `max_time` (in τ) on each compression:
+    /// - A, D: gas → compress;
+    /// - A': gas (as A's) → LS growth to Φ = 0.61 → compress as A;
+    /// - B: D's steps → µ lowered to 0.02 → compress (1 kPa, I ≤ 1e-4);
+    /// - C: A's steps → dilate by 1.005 and mix 50 collisions per bead →
+    ///   compress (10 kPa, µ = 0.3);
+    /// - Z: gas (as D's) → compress with µ = ∞ (1 kPa, I ≤ 1e-3).
+    ///
+    /// B and C begin with D's and A's own steps, so their keys chain from
+    /// the same cache entries: building B and D builds D once.
     pub fn for_state(state: State, n: usize, max_time: f64) -> Result<Self, ParamError> {
+        Procedure::build(state, n, max_time)
+    }
+
+    /// State C with another dilation λ and mixing length (collisions per
+    /// bead, 2 N_coll / n): the paper's checks of the route use λ = 1.01
+    /// and no mixing (0).
+    pub fn c(
+        n: usize,
+        max_time: f64,
+        dilation: f64,
+        collisions_per_bead: f64,
+    ) -> Result<Self, ParamError> {
+        let mix = Step::Mix {
+            dilation,
+            collisions_per_bead,
+        };
+        Procedure::on_top_of(State::A, mix, State::C, n, max_time)
+    }
+
+    fn build(state: State, n: usize, max_time: f64) -> Result<Self, ParamError> {
         if fcc_edge_cells(n).is_none() {
             return Err(ParamError {
                 field: "n",
@@ -135,21 +164,46 @@ impl Procedure {
             });
         }
         ParamError::positive("max_time", max_time)?;
-        let material = state.material();
+        let steps = match state {
+            State::A | State::D => vec![Step::gas(state, n), Step::compress(state, max_time)],
+            State::Ap => vec![
+                Step::gas(State::A, n),
+                Step::LsCompress {
+                    growth_rate: LS_GROWTH_RATE,
+                    target_solid_fraction: LS_TARGET_SOLID_FRACTION,
+                },
+                Step::compress(state, max_time),
+            ],
+            State::Z => vec![Step::gas(State::D, n), Step::compress(state, max_time)],
+            State::B => {
+                let lower = Step::LowerFriction {
+                    friction: state.material().friction(),
+                };
+                return Procedure::on_top_of(State::D, lower, state, n, max_time);
+            }
+            State::C => {
+                return Procedure::c(n, max_time, C_DILATION, C_COLLISIONS_PER_BEAD);
+            }
+        };
         Ok(Procedure {
             name: state.to_string(),
-            steps: vec![
-                Step::Gas {
-                    n,
-                    phi: GAS_SOLID_FRACTION,
-                    material,
-                },
-                Step::Compress {
-                    material,
-                    max_inertia_number: state.max_inertia_number(),
-                    max_time,
-                },
-            ],
+            steps,
         })
+    }
+
+    /// `base`'s procedure, then `step`, then `state`'s compression.
+    fn on_top_of(
+        base: State,
+        step: Step,
+        state: State,
+        n: usize,
+        max_time: f64,
+    ) -> Result<Self, ParamError> {
+        let mut procedure = Procedure::build(base, n, max_time)?;
+        procedure.name = state.to_string();
+        procedure
+            .steps
+            .extend([step, Step::compress(state, max_time)]);
+        Ok(procedure)
     }
 }

@@ -1,15 +1,15 @@
+//! The pipeline: runs a procedure step by step, each result cached under
+//! its key, every finished step read back instead of redone.
+
 use std::path::{Path, PathBuf};
 
-use isopack_core::{fcc_edge_cells, Beads, Material, Packing, ParamError};
-use isopack_ed::{HardSpheres, MeltParams, Thermal};
+use isopack_core::Packing;
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
-use isopack_md::{
-    in_spatial_order, CellControl, Equilibrium, Md, MdParams, Observation, RunOutcome,
-    StressControl,
-};
+use isopack_md::Observation;
 use serde::{Deserialize, Serialize};
 
-use crate::{step_key, PrepError, Procedure, Step};
+use crate::steps::run_step;
+use crate::{step_key, PrepError, Procedure, Step, StepOutcome};
 
 /// Runs procedures and keeps every finished step's packing in `cache_dir`.
 #[derive(Debug, Clone)]
@@ -37,39 +37,6 @@ pub enum Event<'a> {
         index: usize,
         /// How it ended.
         record: &'a StepRecord,
-    },
-}
-
-/// How one step ended; stored in the snapshot's provenance so that a cached
-/// result keeps its report.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub enum StepOutcome {
-    /// The gas: collisions per bead the melting took, final √n·ψ.
-    Gas {
-        /// Collisions per bead until melted.
-        collisions_per_bead: f64,
-        /// √n times the FCC order parameter at the end (gas: order 1).
-        order_parameter: f64,
-    },
-    /// An MD stage.
-    Md {
-        /// True when the paper's equilibrium criteria were met (false: time
-        /// limit).
-        equilibrium: bool,
-        /// Simulated time, in τ.
-        duration: f64,
-        /// Steps taken.
-        steps: u64,
-        /// Largest net force on a bead at the end, in a²P.
-        max_force: f64,
-        /// Largest relative stress error at the end.
-        stress_error: f64,
-        /// Kinetic energy per bead at the end, in Pa³.
-        kinetic_energy_per_bead: f64,
-        /// Times the velocities were set to zero because the kinetic energy
-        /// had stalled with the forces balanced (`Equilibrium::stall_window`).
-        #[serde(default)]
-        quenches: u32,
     },
 }
 
@@ -207,101 +174,4 @@ fn read_cached(path: &Path) -> Result<(Packing, StepRecord), PrepError> {
     let snapshot = read_snapshot(path).map_err(|e| cache_error(path, e))?;
     let record: StepRecord = serde_json::from_str(&snapshot.provenance.parameters)?;
     Ok((snapshot.packing, record))
-}
-
-fn run_step(
-    step: &Step,
-    seed: u64,
-    input: Option<Packing>,
-    events: &mut dyn FnMut(Event<'_>),
-) -> Result<(Packing, StepOutcome), PrepError> {
-    match (step, input) {
-        (Step::Gas { n, phi, material }, None) => melt(*n, *phi, *material, seed),
-        (
-            Step::Compress {
-                material,
-                max_inertia_number,
-                max_time,
-            },
-            Some(input),
-        ) => compress(input, *material, *max_inertia_number, *max_time, events),
-        // check_shape has ruled the other combinations out.
-        _ => unreachable!("step shape checked before running"),
-    }
-}
-
-/// FCC → event-driven melting → velocities zeroed (Sec. III B 2).
-fn melt(
-    n: usize,
-    phi: f64,
-    material: Material,
-    seed: u64,
-) -> Result<(Packing, StepOutcome), PrepError> {
-    let ed_error = |source| PrepError::Ed {
-        step: "gas".into(),
-        source,
-    };
-    let k = fcc_edge_cells(n).ok_or(ParamError {
-        field: "n",
-        value: n as f64,
-        reason: "the FCC start needs n = 4k³",
-    })?;
-    // Hard spheres have no energy scale: kT = 1 only sets the time unit.
-    let thermal = Thermal {
-        temperature: 1.0,
-        seed,
-    };
-    let mut gas = HardSpheres::fcc(k, phi, thermal).map_err(ed_error)?;
-    let report = gas.melt(&MeltParams::default()).map_err(ed_error)?;
-    let state = gas.state().rescaled_to_unit_diameter().map_err(ed_error)?;
-    // Melting scattered the lattice order; spatial labels speed up the MD.
-    let packing = in_spatial_order(Packing {
-        cell: state.cell,
-        diameter: 1.0,
-        beads: Beads::at_rest(state.positions),
-        contacts: Vec::new(),
-        material,
-    });
-    let outcome = StepOutcome::Gas {
-        collisions_per_bead: report.run.collisions_per_bead,
-        order_parameter: report.order_history.last().copied().unwrap_or(f64::NAN),
-    };
-    Ok((packing, outcome))
-}
-
-/// Stress-controlled MD at P = 1 from rest until equilibrium or `max_time`.
-fn compress(
-    input: Packing,
-    material: Material,
-    max_inertia_number: Option<f64>,
-    max_time: f64,
-    events: &mut dyn FnMut(Event<'_>),
-) -> Result<(Packing, StepOutcome), PrepError> {
-    let md_error = |source| PrepError::Md {
-        step: "compress".into(),
-        source,
-    };
-    let mut params = MdParams::new(material);
-    params.cell = CellControl::Stress(StressControl {
-        max_inertia_number,
-        ..StressControl::isotropic(1.0)
-    });
-    let mut md = Md::new(input, params).map_err(md_error)?;
-    md.zero_velocities();
-    let report = md
-        .run(&Equilibrium::paper(), max_time, &mut |obs| {
-            events(Event::Md(obs))
-        })
-        .map_err(md_error)?;
-    let state = report.last.state;
-    let outcome = StepOutcome::Md {
-        equilibrium: report.outcome == RunOutcome::Equilibrium,
-        duration: report.duration,
-        steps: report.steps,
-        max_force: state.max_force,
-        stress_error: state.stress_error,
-        kinetic_energy_per_bead: state.kinetic_energy_per_bead,
-        quenches: report.quenches,
-    };
-    Ok((md.packing(), outcome))
 }

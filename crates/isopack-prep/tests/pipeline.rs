@@ -97,11 +97,10 @@ fn bad_procedures_are_refused_with_a_reason() {
     assert_eq!(e.field, "n");
     let e = Procedure::for_state(State::A, 108, -1.0).unwrap_err();
     assert_eq!(e.field, "max_time");
-    assert!("B"
+    assert!("Q"
         .parse::<State>()
         .unwrap_err()
-        .contains("no procedure yet"));
-    assert!("Q".parse::<State>().is_err());
+        .contains("unknown state `Q`"));
 
     // A compression with nothing to compress.
     let mut procedure = Procedure::for_state(State::A, 108, 1.0).unwrap();

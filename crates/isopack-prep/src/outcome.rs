@@ -1,0 +1,115 @@
+//! How each kind of step ended, as stored with its result in the cache.
+
+use isopack_core::Friction;
+use serde::{Deserialize, Serialize};
+
+/// How one step ended; stored in the snapshot's provenance so that a cached
+/// result keeps its report. New variants go at the end.
+///
+/// Collision counts: `collisions_per_bead` is 2 N_coll / n, the number of
+/// collisions a bead takes part in, on average (isopack-ed's count);
+/// `pair_collisions_per_bead` is N_coll / n. The paper's counts are the
+/// first kind: its C stage runs "until each particle has had ncoll = 50
+/// collisions on average" (Sec. IV B 3), a count of collisions per
+/// particle, and it uses the same words, "collisions per sphere", for the
+/// 110 (0.49 ≤ Φ ≤ 0.58) and 90 (0.58 ≤ Φ ≤ 0.61) of its LS growth
+/// (Sec. III B 2). Both are recorded so that either reading can be checked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum StepOutcome {
+    /// The gas: collisions per bead the melting took, final √n·ψ.
+    Gas {
+        /// Collisions per bead until melted.
+        collisions_per_bead: f64,
+        /// √n times the FCC order parameter at the end (gas: order 1).
+        order_parameter: f64,
+    },
+    /// An MD stage.
+    Md {
+        /// True when the paper's equilibrium criteria were met (false: time
+        /// limit).
+        equilibrium: bool,
+        /// Simulated time, in τ.
+        duration: f64,
+        /// Steps taken.
+        steps: u64,
+        /// Largest net force on a bead at the end, in a²P.
+        max_force: f64,
+        /// Largest relative stress error at the end.
+        stress_error: f64,
+        /// Kinetic energy per bead at the end, in Pa³.
+        kinetic_energy_per_bead: f64,
+        /// Times the velocities were set to zero because the kinetic energy
+        /// had stalled with the forces balanced (`Equilibrium::stall_window`).
+        #[serde(default)]
+        quenches: u32,
+    },
+    /// Lubachevsky–Stillinger growth (A').
+    Ls {
+        /// Φ at the end (the target unless `jammed`).
+        solid_fraction: f64,
+        /// True if the growth stopped on the jamming pressure before the
+        /// target.
+        jammed: bool,
+        /// The whole growth's collisions, 2 N_coll / n.
+        collisions: Collisions,
+        /// Collisions between consecutive Φ breaks (0.49, 0.58, 0.61).
+        intervals: Vec<LsInterval>,
+        /// Times the velocities were scaled back to the start kinetic energy.
+        rescalings: u64,
+    },
+    /// Friction lowered (B).
+    FrictionLowered {
+        /// The new friction.
+        friction: Friction,
+        /// Contacts in the packing.
+        contacts: usize,
+        /// Contacts whose tangential force was projected onto the new cone.
+        projected: usize,
+    },
+    /// Dilation and constant-volume mixing (C).
+    Mix {
+        /// Dilation factor λ.
+        dilation: f64,
+        /// Largest overlap of the input packing, in a (after dilation a pair
+        /// at centre distance 1 − h is λ(1 − h) apart).
+        max_input_overlap: f64,
+        /// Φ after dilation (kept by the mixing).
+        solid_fraction: f64,
+        /// The mixing's collisions.
+        collisions: Collisions,
+        /// Reduced pressure PV/(n kT) of the hard-sphere mixing (NaN when no
+        /// collision was run).
+        reduced_pressure: f64,
+    },
+}
+
+/// A collision count in both conventions (see [`StepOutcome`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Collisions {
+    /// 2 N_coll / n: collisions each bead took part in, on average (the
+    /// paper's "collisions per sphere").
+    pub per_bead: f64,
+    /// N_coll / n.
+    pub pairs_per_bead: f64,
+}
+
+impl Collisions {
+    /// From the count per bead, 2 N_coll / n.
+    pub fn from_per_bead(per_bead: f64) -> Self {
+        Collisions {
+            per_bead,
+            pairs_per_bead: 0.5 * per_bead,
+        }
+    }
+}
+
+/// Collisions of the LS growth while Φ grew from `from` to `to`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LsInterval {
+    /// Φ at the start.
+    pub from: f64,
+    /// Φ at the end.
+    pub to: f64,
+    /// Collisions in the interval.
+    pub collisions: Collisions,
+}

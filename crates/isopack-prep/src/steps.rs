@@ -1,0 +1,239 @@
+//! What each kind of step does to its input: the engines called with the
+//! step's parameters.
+
+use isopack_core::{fcc_edge_cells, Beads, Friction, Material, Packing, ParamError};
+use isopack_ed::{EdError, EdState, HardSpheres, LsParams, MeltParams, Thermal};
+use isopack_md::{
+    in_spatial_order, CellControl, Equilibrium, Md, MdParams, RunOutcome, StressControl,
+};
+
+use crate::outcome::{Collisions, LsInterval};
+use crate::{dilate, lower_friction, Event, PrepError, Step, StepOutcome};
+
+/// Hard spheres have no energy scale: kT = 1 only sets the time unit.
+const TEMPERATURE: f64 = 1.0;
+/// Diameter given to the gas's beads when they grow by LS: a pair that had
+/// just collided in the melt may sit at 1 − ε (round-off of the rescaling
+/// to a = 1), which the engine would refuse as an overlap; 1e-9 a less
+/// leaves the growth itself unchanged (it runs to the target Φ).
+const LS_START_DIAMETER: f64 = 1.0 - 1e-9;
+/// Salts of the sample seed for the Maxwell velocities of the LS and mixing
+/// stages, so that they do not repeat the gas's velocities.
+const LS_SEED_SALT: u64 = 0x4c53_5f67_726f_7774;
+const MIX_SEED_SALT: u64 = 0x4d49_585f_7374_6167;
+
+/// Runs `step` on `input` (checked beforehand to be present exactly when the
+/// step needs one).
+pub(crate) fn run_step(
+    step: &Step,
+    seed: u64,
+    input: Option<Packing>,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Result<(Packing, StepOutcome), PrepError> {
+    match (step, input) {
+        (Step::Gas { n, phi, material }, None) => melt(*n, *phi, *material, seed),
+        (
+            Step::Compress {
+                material,
+                max_inertia_number,
+                max_time,
+            },
+            Some(input),
+        ) => compress(input, *material, *max_inertia_number, *max_time, events),
+        (
+            Step::LsCompress {
+                growth_rate,
+                target_solid_fraction,
+            },
+            Some(input),
+        ) => ls_compress(input, *growth_rate, *target_solid_fraction, seed),
+        (Step::LowerFriction { friction }, Some(input)) => lower(input, *friction),
+        (
+            Step::Mix {
+                dilation,
+                collisions_per_bead,
+            },
+            Some(input),
+        ) => mix(input, *dilation, *collisions_per_bead, seed),
+        // check_shape has ruled the other combinations out.
+        _ => unreachable!("step shape checked before running"),
+    }
+}
+
+fn ed_error(step: &'static str) -> impl Fn(EdError) -> PrepError {
+    move |source| PrepError::Ed {
+        step: step.into(),
+        source,
+    }
+}
+
+/// A hard-sphere state as a packing at rest in units of its diameter, its
+/// beads relabelled in spatial order (which speeds up the MD).
+fn at_rest(state: &EdState, material: Material, step: &'static str) -> Result<Packing, PrepError> {
+    let state = state.rescaled_to_unit_diameter().map_err(ed_error(step))?;
+    Ok(in_spatial_order(Packing {
+        cell: state.cell,
+        diameter: 1.0,
+        beads: Beads::at_rest(state.positions),
+        contacts: Vec::new(),
+        material,
+    }))
+}
+
+/// FCC → event-driven melting → velocities zeroed (Sec. III B 2).
+fn melt(
+    n: usize,
+    phi: f64,
+    material: Material,
+    seed: u64,
+) -> Result<(Packing, StepOutcome), PrepError> {
+    let k = fcc_edge_cells(n).ok_or(ParamError {
+        field: "n",
+        value: n as f64,
+        reason: "the FCC start needs n = 4k³",
+    })?;
+    let thermal = Thermal {
+        temperature: TEMPERATURE,
+        seed,
+    };
+    let mut gas = HardSpheres::fcc(k, phi, thermal).map_err(ed_error("gas"))?;
+    let report = gas.melt(&MeltParams::default()).map_err(ed_error("gas"))?;
+    let packing = at_rest(&gas.state(), material, "gas")?;
+    let outcome = StepOutcome::Gas {
+        collisions_per_bead: report.run.collisions_per_bead,
+        order_parameter: report.order_history.last().copied().unwrap_or(f64::NAN),
+    };
+    Ok((packing, outcome))
+}
+
+/// Stress-controlled MD at P = 1 from rest until equilibrium or `max_time`.
+fn compress(
+    input: Packing,
+    material: Material,
+    max_inertia_number: Option<f64>,
+    max_time: f64,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Result<(Packing, StepOutcome), PrepError> {
+    let md_error = |source| PrepError::Md {
+        step: "compress".into(),
+        source,
+    };
+    let mut params = MdParams::new(material);
+    params.cell = CellControl::Stress(StressControl {
+        max_inertia_number,
+        ..StressControl::isotropic(1.0)
+    });
+    let mut md = Md::new(input, params).map_err(md_error)?;
+    md.zero_velocities();
+    let report = md
+        .run(&Equilibrium::paper(), max_time, &mut |obs| {
+            events(Event::Md(obs))
+        })
+        .map_err(md_error)?;
+    let state = report.last.state;
+    let outcome = StepOutcome::Md {
+        equilibrium: report.outcome == RunOutcome::Equilibrium,
+        duration: report.duration,
+        steps: report.steps,
+        max_force: state.max_force,
+        stress_error: state.stress_error,
+        kinetic_energy_per_bead: state.kinetic_energy_per_bead,
+        quenches: report.quenches,
+    };
+    Ok((md.packing(), outcome))
+}
+
+/// Maxwell velocities → LS growth to `target` → rescaled to a = 1, at rest
+/// (A', Sec. III B 2).
+fn ls_compress(
+    input: Packing,
+    growth_rate: f64,
+    target: f64,
+    seed: u64,
+) -> Result<(Packing, StepOutcome), PrepError> {
+    let error = ed_error("ls-compress");
+    let thermal = Thermal {
+        temperature: TEMPERATURE,
+        seed: seed ^ LS_SEED_SALT,
+    };
+    let s = &input.beads.s;
+    let mut hs = HardSpheres::with_maxwell_velocities(input.cell, s, LS_START_DIAMETER, thermal)
+        .map_err(&error)?;
+    let params = LsParams {
+        growth_rate,
+        target_solid_fraction: target,
+        ..LsParams::default()
+    };
+    let report = hs.ls_compress(&params).map_err(&error)?;
+    let packing = at_rest(&hs.state(), input.material, "ls-compress")?;
+    let intervals = report
+        .intervals
+        .iter()
+        .map(|i| LsInterval {
+            from: i.from,
+            to: i.to,
+            collisions: Collisions::from_per_bead(i.collisions_per_bead),
+        })
+        .collect();
+    let outcome = StepOutcome::Ls {
+        solid_fraction: packing.solid_fraction(),
+        jammed: report.jammed,
+        collisions: Collisions::from_per_bead(report.run.collisions_per_bead),
+        intervals,
+        rescalings: report.rescalings,
+    };
+    Ok((packing, outcome))
+}
+
+/// µ lowered, tangential forces projected onto the new cone (B).
+fn lower(mut input: Packing, friction: Friction) -> Result<(Packing, StepOutcome), PrepError> {
+    let projected = lower_friction(&mut input, friction)?;
+    let outcome = StepOutcome::FrictionLowered {
+        friction,
+        contacts: input.contacts.len(),
+        projected,
+    };
+    Ok((input, outcome))
+}
+
+/// Dilation by λ → Maxwell velocities → constant-volume collisions →
+/// velocities zeroed (C, Sec. IV B 3).
+fn mix(
+    input: Packing,
+    dilation: f64,
+    collisions_per_bead: f64,
+    seed: u64,
+) -> Result<(Packing, StepOutcome), PrepError> {
+    let max_input_overlap = (input.contacts.iter())
+        .map(|c| c.overlap(input.diameter))
+        .fold(0.0, f64::max);
+    let dilated = dilate(&input, dilation)?;
+    let thermal = Thermal {
+        temperature: TEMPERATURE,
+        seed: seed ^ MIX_SEED_SALT,
+    };
+    let s = &dilated.beads.s;
+    let mut hs = match HardSpheres::with_maxwell_velocities(dilated.cell, s, 1.0, thermal) {
+        Err(EdError::Overlap { i, j, distance, .. }) => {
+            return Err(PrepError::StillOverlapping {
+                dilation,
+                i,
+                j,
+                distance,
+            })
+        }
+        other => other.map_err(ed_error("mix"))?,
+    };
+    let report = hs
+        .run_collisions_per_bead(collisions_per_bead)
+        .map_err(ed_error("mix"))?;
+    let packing = at_rest(&hs.state(), input.material, "mix")?;
+    let outcome = StepOutcome::Mix {
+        dilation,
+        max_input_overlap,
+        solid_fraction: packing.solid_fraction(),
+        collisions: Collisions::from_per_bead(report.collisions_per_bead),
+        reduced_pressure: report.reduced_pressure,
+    };
+    Ok((packing, outcome))
+}

@@ -1,0 +1,62 @@
+//! Pure transformations of a packing used between engine stages: the
+//! dilation of C (Sec. IV B 3) and the lowered friction of B (Sec. IV B 2).
+
+use isopack_core::{Beads, Cell, DVec3, Friction, Packing, ParamError};
+
+/// The packing with every coordinate multiplied by `lambda` (λ ≥ 1): cell
+/// lengths × λ, fractional coordinates kept, so every pair distance is
+/// multiplied by λ. Beads are at rest and the contact list is empty (the
+/// stage that follows, hard-sphere dynamics, has no contacts); the
+/// material is kept.
+///
+/// Errors: λ not finite or below 1.
+pub fn dilate(packing: &Packing, lambda: f64) -> Result<Packing, ParamError> {
+    if !(lambda.is_finite() && lambda >= 1.0) {
+        return Err(ParamError {
+            field: "dilation",
+            value: lambda,
+            reason: "a dilation factor λ must be finite and at least 1",
+        });
+    }
+    Ok(Packing {
+        cell: Cell::new(packing.cell.lengths() * lambda)?,
+        diameter: packing.diameter,
+        beads: Beads::at_rest(packing.beads.s.clone()),
+        contacts: Vec::new(),
+        material: packing.material,
+    })
+}
+
+/// Lowers the packing's friction coefficient to `friction` and projects each
+/// stored tangential force onto the new Coulomb cone: T ← T · µN/‖T‖ where
+/// ‖T‖ > µN (N the elastic normal force, negative N counted as 0), so the
+/// direction of T is kept. Returns how many contacts were projected.
+///
+/// Errors: `friction` above the packing's µ (this only lowers friction).
+pub fn lower_friction(packing: &mut Packing, friction: Friction) -> Result<usize, ParamError> {
+    let mu = friction.mu();
+    let old = packing.material.friction().mu();
+    if mu > old {
+        return Err(ParamError {
+            field: "friction",
+            value: mu,
+            reason: "the lowered µ must not exceed the packing's µ",
+        });
+    }
+    let mut projected = 0;
+    let limited = mu.is_finite();
+    for c in packing.contacts.iter_mut().filter(|_| limited) {
+        let limit = mu * c.normal_force.max(0.0);
+        let t = c.tangential.length();
+        if t > limit {
+            c.tangential = if limit > 0.0 {
+                c.tangential * (limit / t)
+            } else {
+                DVec3::ZERO
+            };
+            projected += 1;
+        }
+    }
+    packing.material = packing.material.with_friction(friction);
+    Ok(projected)
+}
