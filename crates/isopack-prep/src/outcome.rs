@@ -6,14 +6,23 @@ use serde::{Deserialize, Serialize};
 /// How one step ended; stored in the snapshot's provenance so that a cached
 /// result keeps its report. New variants go at the end.
 ///
-/// Collision counts: `collisions_per_bead` is 2 N_coll / n, the number of
-/// collisions a bead takes part in, on average (isopack-ed's count);
-/// `pair_collisions_per_bead` is N_coll / n. The paper's counts are the
-/// first kind: its C stage runs "until each particle has had ncoll = 50
-/// collisions on average" (Sec. IV B 3), a count of collisions per
-/// particle, and it uses the same words, "collisions per sphere", for the
-/// 110 (0.49 ≤ Φ ≤ 0.58) and 90 (0.58 ≤ Φ ≤ 0.61) of its LS growth
-/// (Sec. III B 2). Both are recorded so that either reading can be checked.
+/// Collision counts are recorded in both conventions ([`Collisions`]):
+/// `per_bead` = 2 N_coll / n, the collisions a bead takes part in on average
+/// (isopack-ed's count), and `pairs_per_bead` = N_coll / n.
+///
+/// - C's mixing length is `per_bead`: the paper runs it "until each
+///   particle has had ncoll = 50 collisions on average" (Sec. IV B 3),
+///   which counts each collision for both of its particles.
+/// - The LS counts of A' ("typically 110 collisions per sphere in the range
+///   0.49 ≤ Φ ≤ 0.58, and 90 collisions for 0.58 ≤ Φ ≤ 0.61", Sec. III B 2)
+///   are read as `pairs_per_bead`. The words alone do not decide, the
+///   numbers do: the paper's growth rate "started as" 1e-2 of the r.m.s.
+///   velocity and the LS rule only adds kinetic energy between rescalings,
+///   so its rate could only fall and its collisions per ΔΦ only exceed
+///   those of a growth held at 1e-2. Held at 1e-2 (our LS step), n = 256
+///   gives per_bead ≈ 193 and 139 on those intervals, more than 110 and
+///   90, but pairs_per_bead ≈ 96 and 69, less: only N_coll / n is
+///   consistent with the paper's counts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum StepOutcome {
     /// The gas: collisions per bead the melting took, final √n·ψ.
