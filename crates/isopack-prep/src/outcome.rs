@@ -122,3 +122,73 @@ pub struct LsInterval {
     /// Collisions in the interval.
     pub collisions: Collisions,
 }
+
+/// In words and units, for progress lines and logs.
+impl std::fmt::Display for StepOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepOutcome::Gas {
+                collisions_per_bead,
+                order_parameter,
+            } => write!(
+                f,
+                "melted after {collisions_per_bead:.0} collisions per bead (√n·ψ = {order_parameter:.2})"
+            ),
+            StepOutcome::Md {
+                equilibrium,
+                duration,
+                steps,
+                max_force,
+                stress_error,
+                kinetic_energy_per_bead,
+                quenches,
+            } => {
+                let verdict = if *equilibrium {
+                    "equilibrium"
+                } else {
+                    "TIME LIMIT, not in equilibrium"
+                };
+                write!(
+                    f,
+                    "{verdict} after {duration:.1} τ ({steps} steps, {quenches} quench(es)): \
+                     max net force {max_force:.1e} a²P, stress error {stress_error:.1e}, \
+                     kinetic energy {kinetic_energy_per_bead:.1e} Pa³ per bead"
+                )
+            }
+            StepOutcome::Ls {
+                solid_fraction,
+                jammed,
+                collisions,
+                rescalings,
+                ..
+            } => {
+                let how = if *jammed { "jammed at" } else { "grown to" };
+                write!(
+                    f,
+                    "{how} Φ = {solid_fraction:.4}: {:.0} collisions per bead ({:.0} per bead as pairs), {rescalings} velocity rescalings",
+                    collisions.per_bead, collisions.pairs_per_bead
+                )
+            }
+            StepOutcome::FrictionLowered {
+                friction,
+                contacts,
+                projected,
+            } => write!(
+                f,
+                "µ lowered to {}: {projected} of {contacts} tangential forces projected onto the new cone",
+                friction.mu()
+            ),
+            StepOutcome::Mix {
+                dilation,
+                solid_fraction,
+                collisions,
+                reduced_pressure,
+                ..
+            } => write!(
+                f,
+                "dilated by λ = {dilation} to Φ = {solid_fraction:.4}, mixed by {:.0} collisions per bead (PV/nkT = {reduced_pressure:.1})",
+                collisions.per_bead
+            ),
+        }
+    }
+}

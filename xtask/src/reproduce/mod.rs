@@ -30,8 +30,9 @@ pub struct ReproduceArgs {
     /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
     #[arg(long)]
     full: bool,
-    /// States to build, comma-separated (implemented: A, D).
-    #[arg(long, value_delimiter = ',', default_value = "A,D")]
+    /// States to build, comma-separated: A, A' (or Ap), B, C, D, Z. B
+    /// builds on D's packings and C on A's, from the same cache.
+    #[arg(long, value_delimiter = ',', default_value = "A,B,C,D")]
     states: Vec<String>,
     /// Output directory (tables, dumps, and the step cache in `cache/`).
     #[arg(long, default_value = "target/reproduce")]
@@ -153,7 +154,7 @@ fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     states.sort();
     states.dedup();
     if states.is_empty() {
-        bail!("--states is empty (implemented: A, D)");
+        bail!("--states is empty (known: A, A' (or Ap), B, C, D, Z)");
     }
     Ok(states)
 }
@@ -169,55 +170,74 @@ fn collect(samples: &[Sample]) -> BTreeMap<String, isopack_analysis::StateResult
     out
 }
 
-/// One line per sample: how its MD stage ended and what the rigidity check
-/// says, so a sample stopped by the time limit or with a floppy backbone is
-/// never silently counted.
+/// One line per sample: how each of its MD stages ended (B and C run the
+/// stages of D and A first), the residuals of the last one, and what the
+/// rigidity check says, so a sample stopped by the time limit or with a
+/// floppy backbone is never silently counted.
 fn sample_lines(samples: &[Sample]) -> String {
-    let mut out = String::from("\n| sample | MD outcome | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut out = String::from("\n| sample | MD stages | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for s in samples {
-        for r in &s.records {
-            if let StepOutcome::Md {
-                equilibrium,
-                duration,
-                steps,
-                max_force,
-                stress_error,
-                kinetic_energy_per_bead,
-                quenches,
-            } = r.outcome
-            {
-                let verdict = match (equilibrium, quenches) {
-                    (true, 0) => "equilibrium".to_string(),
-                    (true, q) => format!("equilibrium ({q} quench)"),
-                    (false, _) => "TIME LIMIT (not equilibrated)".to_string(),
-                };
-                let r = s.analysis.rigidity.as_ref();
-                let rigid = match r.map(|r| (r.rigid, r.failing_bead)) {
-                    Some((true, _)) => "rigid".to_string(),
-                    Some((false, Some(b))) => format!("FLOPPY (bead {b})"),
-                    Some((false, None)) => "FLOPPY".to_string(),
-                    None => "not checked".to_string(),
-                };
-                let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
-                let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
-                out.push_str(&format!(
-                    "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
-                    s.state,
-                    s.index,
-                    opt(r.and_then(|r| r.k)),
-                    opt(r.and_then(|r| r.h)),
-                    optf(r.and_then(|r| r.h_per_dof)),
-                    optf(r.and_then(|r| r.z0))
-                ));
-            }
-        }
+        let md: Vec<&StepOutcome> = s
+            .records
+            .iter()
+            .map(|r| &r.outcome)
+            .filter(|o| matches!(o, StepOutcome::Md { .. }))
+            .collect();
+        let verdicts: Vec<String> = md.iter().map(|o| md_verdict(o)).collect();
+        let Some(&&StepOutcome::Md {
+            duration,
+            steps,
+            max_force,
+            stress_error,
+            kinetic_energy_per_bead,
+            ..
+        }) = md.last()
+        else {
+            continue;
+        };
+        let r = s.analysis.rigidity.as_ref();
+        let rigid = match r.map(|r| (r.rigid, r.failing_bead)) {
+            Some((true, _)) => "rigid".to_string(),
+            Some((false, Some(b))) => format!("FLOPPY (bead {b})"),
+            Some((false, None)) => "FLOPPY".to_string(),
+            None => "not checked".to_string(),
+        };
+        let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
+        let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
+        out.push_str(&format!(
+            "| {}-{} | {} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
+            s.state,
+            s.index,
+            verdicts.join(" → "),
+            opt(r.and_then(|r| r.k)),
+            opt(r.and_then(|r| r.h)),
+            optf(r.and_then(|r| r.h_per_dof)),
+            optf(r.and_then(|r| r.z0))
+        ));
     }
     out
 }
 
+/// "equilibrium", "equilibrium (1 quench)" or a loud time-limit mark.
+fn md_verdict(outcome: &StepOutcome) -> String {
+    match outcome {
+        StepOutcome::Md {
+            equilibrium: true,
+            quenches: 0,
+            ..
+        } => "equilibrium".to_string(),
+        StepOutcome::Md {
+            equilibrium: true,
+            quenches,
+            ..
+        } => format!("equilibrium ({quenches} quench)"),
+        _ => "TIME LIMIT (not equilibrated)".to_string(),
+    }
+}
+
 /// Dumps of the final packing and its metrics as JSON.
 fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::Result<()> {
-    let stem = format!("{}-{}", s.state, s.index);
+    let stem = format!("{}-{}", s.state.file_stem(), s.index);
     isopack_io::write_lammps_dump(out.join(format!("{stem}.dump")), &s.packing, 0)?;
     isopack_io::write_lammps_contacts(out.join(format!("{stem}.contacts.dump")), &s.packing, 0)?;
     let json = serde_json::json!({

@@ -4,6 +4,7 @@
 
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use isopack_prep::{Event, State};
@@ -24,6 +25,8 @@ pub struct Bar {
     bar: Option<ProgressBar>,
     /// Last logged simulated time, as f64 bits (shared across threads).
     last_log: AtomicU64,
+    /// Name of the running step.
+    step: Mutex<&'static str>,
 }
 
 impl Bars {
@@ -49,6 +52,7 @@ impl Bars {
                     n,
                     bar,
                     last_log: AtomicU64::new(f64::NEG_INFINITY.to_bits()),
+                    step: Mutex::new(""),
                 };
                 (state, index, line)
             })
@@ -78,10 +82,17 @@ impl Bar {
             Event::StepStarted { name, cached, .. } => {
                 let what = if *cached { "cached" } else { "running" };
                 self.say(&format!("{name}: {what}"), true);
+                if let Ok(mut step) = self.step.lock() {
+                    *step = name;
+                    // A new MD stage logs from its start.
+                    self.last_log
+                        .store(f64::NEG_INFINITY.to_bits(), Ordering::Relaxed);
+                }
             }
             Event::Md(o) => {
+                let step = self.step.lock().map_or("md", |s| *s);
                 let msg = format!(
-                    "compress t = {:.1} τ  Φ = {:.4}  z = {:.2}  max F = {:.1e}  σ err = {:.1e}  Ek = {:.1e}  I = {:.1e}",
+                    "{step} t = {:.1} τ  Φ = {:.4}  z = {:.2}  max F = {:.1e}  σ err = {:.1e}  Ek = {:.1e}  I = {:.1e}",
                     o.time,
                     o.solid_fraction,
                     2.0 * o.contacts as f64 / self.n.max(1) as f64,
@@ -99,7 +110,7 @@ impl Bar {
             }
             Event::StepFinished { record, .. } => {
                 self.say(
-                    &format!("{} finished: {:?}", record.step.name(), record.outcome),
+                    &format!("{} finished: {}", record.step.name(), record.outcome),
                     true,
                 );
             }
