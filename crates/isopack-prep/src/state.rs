@@ -66,6 +66,17 @@ impl State {
         }
     }
 
+    /// The state whose finished packing this state's procedure starts from
+    /// (B from D, C from A): its steps are the first steps of this one, so
+    /// building both builds the shared steps once, from the cache.
+    pub fn builds_on(self) -> Option<State> {
+        match self {
+            State::B => Some(State::D),
+            State::C => Some(State::A),
+            _ => None,
+        }
+    }
+
     /// Name for file names: `Ap` for A' (no quote in a path), else as
     /// displayed.
     pub fn file_stem(self) -> &'static str {

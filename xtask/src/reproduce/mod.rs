@@ -84,36 +84,25 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     let pipeline = Pipeline::new(args.out.join("cache"));
 
-    let jobs: Vec<(State, usize)> = states
-        .iter()
-        .flat_map(|&s| (0..samples).map(move |k| (s, k)))
-        .collect();
+    let chains = job_chains(&states, samples);
+    let jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
     let bars = Bars::new(&jobs, n);
     let start = Instant::now();
     let finished: Vec<anyhow::Result<Sample>> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(state, index)| {
-                let procedure = Procedure::for_state(state, n, args.max_time)?;
-                let seed = args.seed + index as u64;
-                let bar = bars.get(state, index);
-                let (packing, records) = pipeline
-                    .run(&procedure, seed, &mut |event| bar.event(&event))
-                    .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
-                bar.finish();
-                let analysis = analyse(&packing, &AnalysisParams::default())
-                    .with_context(|| format!("analysis of state {state}, sample {index}"))?;
-                Ok(Sample {
-                    state,
-                    index,
-                    packing,
-                    records,
-                    analysis,
+        chains
+            .par_iter()
+            .flat_map_iter(|chain| {
+                // In order: the state built on another finds it in the cache.
+                chain.iter().map(|&(state, index)| {
+                    let seed = args.seed + index as u64;
+                    prepare_sample(&pipeline, state, index, seed, n, args.max_time, &bars)
                 })
             })
             .collect()
     });
     bars.clear();
-    let finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
+    let mut finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
+    finished.sort_by_key(|s| (s.state, s.index));
     let wall = start.elapsed().as_secs_f64();
 
     for s in &finished {
@@ -144,6 +133,51 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let written = args.out.join("table-iv.md");
     crate::stdout::line(format_args!("written: {}", written.display()))?;
     Ok(())
+}
+
+/// The (state, sample) jobs in chains run one after the other: a state
+/// built on another (B on D, C on A) follows it in the same chain when both
+/// are asked for, so their shared steps are built once and never by two
+/// threads at the same time. Chains of different samples run in parallel.
+fn job_chains(states: &[State], samples: usize) -> Vec<Vec<(State, usize)>> {
+    let mut chains = Vec::new();
+    for k in 0..samples {
+        for &state in states {
+            let base = state.builds_on().filter(|b| states.contains(b));
+            if states.iter().any(|s| s.builds_on() == Some(state)) {
+                continue; // runs in the chain of the state built on it
+            }
+            chains.push(base.into_iter().chain([state]).map(|s| (s, k)).collect());
+        }
+    }
+    chains
+}
+
+/// Prepares one sample through the cached pipeline and analyses it.
+fn prepare_sample(
+    pipeline: &Pipeline,
+    state: State,
+    index: usize,
+    seed: u64,
+    n: usize,
+    max_time: f64,
+    bars: &Bars,
+) -> anyhow::Result<Sample> {
+    let procedure = Procedure::for_state(state, n, max_time)?;
+    let bar = bars.get(state, index);
+    let (packing, records) = pipeline
+        .run(&procedure, seed, &mut |event| bar.event(&event))
+        .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
+    bar.finish();
+    let analysis = analyse(&packing, &AnalysisParams::default())
+        .with_context(|| format!("analysis of state {state}, sample {index}"))?;
+    Ok(Sample {
+        state,
+        index,
+        packing,
+        records,
+        analysis,
+    })
 }
 
 fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
@@ -251,4 +285,32 @@ fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::R
         &serde_json::to_string_pretty(&json)?,
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_job_runs_once_and_after_the_state_it_builds_on() {
+        let states = [State::A, State::B, State::C, State::D, State::Z];
+        let chains = job_chains(&states, 3);
+        let mut jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
+        for chain in &chains {
+            for (pos, (state, k)) in chain.iter().enumerate() {
+                if let Some(base) = state.builds_on() {
+                    assert!(chain[..pos].contains(&(base, *k)), "{chain:?}");
+                }
+            }
+        }
+        jobs.sort();
+        let mut expected: Vec<(State, usize)> = states
+            .iter()
+            .flat_map(|&s| (0..3).map(move |k| (s, k)))
+            .collect();
+        expected.sort();
+        assert_eq!(jobs, expected);
+        // B alone still builds (D's steps run inside its own procedure).
+        assert_eq!(job_chains(&[State::B], 1), vec![vec![(State::B, 0)]]);
+    }
 }
