@@ -21,7 +21,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build the states of Agnolin & Roux (2007) (A and D so far) and print Table IV beside the paper.
+    /// Build the states of Agnolin & Roux (2007) (A, A', B, C, D, Z) and print Table IV beside the paper.
     ReproduceTableIv(reproduce::ReproduceArgs),
     /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity).
     Bench {

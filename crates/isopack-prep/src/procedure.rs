@@ -3,6 +3,7 @@
 use isopack_core::{fcc_edge_cells, Friction, Material, ParamError};
 use serde::{Deserialize, Serialize};
 
+use crate::transform::check_dilation;
 use crate::State;
 
 /// Solid fraction of the granular gas every procedure starts from (FCC at
@@ -142,6 +143,10 @@ impl Procedure {
     /// State C with another dilation λ and mixing length (collisions per
     /// bead, 2 N_coll / n): the paper's checks of the route use λ = 1.01
     /// and no mixing (0).
+    ///
+    /// Errors: λ not finite or below 1, a negative or non-finite mixing
+    /// length, or a bad `n` or `max_time` (checked here, before A's steps
+    /// are spent).
     pub fn c(
         n: usize,
         max_time: f64,
@@ -149,8 +154,11 @@ impl Procedure {
         collisions_per_bead: f64,
     ) -> Result<Self, ParamError> {
         let mix = Step::Mix {
-            dilation,
-            collisions_per_bead,
+            dilation: check_dilation(dilation)?,
+            collisions_per_bead: ParamError::non_negative(
+                "collisions_per_bead",
+                collisions_per_bead,
+            )?,
         };
         Procedure::on_top_of(State::A, mix, State::C, n, max_time)
     }

@@ -11,13 +11,7 @@ use isopack_core::{Beads, Cell, DVec3, Friction, Packing, ParamError};
 ///
 /// Errors: λ not finite or below 1.
 pub fn dilate(packing: &Packing, lambda: f64) -> Result<Packing, ParamError> {
-    if !(lambda.is_finite() && lambda >= 1.0) {
-        return Err(ParamError {
-            field: "dilation",
-            value: lambda,
-            reason: "a dilation factor λ must be finite and at least 1",
-        });
-    }
+    check_dilation(lambda)?;
     Ok(Packing {
         cell: Cell::new(packing.cell.lengths() * lambda)?,
         diameter: packing.diameter,
@@ -25,6 +19,19 @@ pub fn dilate(packing: &Packing, lambda: f64) -> Result<Packing, ParamError> {
         contacts: Vec::new(),
         material: packing.material,
     })
+}
+
+/// Checks a dilation factor: finite and at least 1 (this only separates).
+pub(crate) fn check_dilation(lambda: f64) -> Result<f64, ParamError> {
+    if lambda.is_finite() && lambda >= 1.0 {
+        Ok(lambda)
+    } else {
+        Err(ParamError {
+            field: "dilation",
+            value: lambda,
+            reason: "a dilation factor λ must be finite and at least 1",
+        })
+    }
 }
 
 /// Lowers the packing's friction coefficient to `friction` and projects each

@@ -2,7 +2,7 @@
 //! dilation (Sec. IV B 3) and B's lowered friction (Sec. IV B 2).
 
 use isopack_core::{Beads, Cell, ContactRecord, DVec3, Friction, Material, Packing, ParamError};
-use isopack_prep::{dilate, lower_friction};
+use isopack_prep::{dilate, lower_friction, Procedure};
 use proptest::prelude::*;
 
 fn material(mu: f64) -> Material {
@@ -121,4 +121,19 @@ fn bad_dilation_and_raised_friction_are_refused() {
         0.3,
         "a refused change changes nothing"
     );
+}
+
+#[test]
+fn a_bad_c_route_is_refused_before_anything_runs() {
+    for (lambda, ncoll, field) in [
+        (0.99, 50.0, "dilation"),
+        (f64::NAN, 50.0, "dilation"),
+        (1.01, -1.0, "collisions_per_bead"),
+        (1.01, f64::INFINITY, "collisions_per_bead"),
+    ] {
+        let e = Procedure::c(108, 5.0, lambda, ncoll).unwrap_err();
+        assert_eq!(e.field, field, "λ = {lambda}, ncoll = {ncoll}");
+    }
+    // The paper's own checks of the route are accepted (Sec. IV B 3).
+    assert!(Procedure::c(108, 5.0, 1.01, 0.0).is_ok());
 }

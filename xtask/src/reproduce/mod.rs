@@ -46,6 +46,50 @@ pub struct ReproduceArgs {
     /// Time limit of each MD compression, in τ.
     #[arg(long, default_value_t = 4000.0)]
     max_time: f64,
+    /// State C's dilation λ before mixing (the paper: 1.005; its check of
+    /// the route: 1.01).
+    #[arg(long, default_value_t = 1.005)]
+    c_dilation: f64,
+    /// State C's mixing length, collisions per bead (2 N_coll / n; the
+    /// paper: 50; its check of the route: 0, no mixing).
+    #[arg(long, default_value_t = 50.0)]
+    c_collisions: f64,
+}
+
+/// How each state's procedure is made: the paper's, except for the C
+/// route's two parameters, which the paper itself varies (Sec. IV B 3).
+#[derive(Clone, Copy)]
+struct Recipe {
+    n: usize,
+    max_time: f64,
+    c_dilation: f64,
+    c_collisions: f64,
+}
+
+impl Recipe {
+    fn procedure(&self, state: State) -> Result<Procedure, isopack_core::ParamError> {
+        match state {
+            State::C => Procedure::c(self.n, self.max_time, self.c_dilation, self.c_collisions),
+            _ => Procedure::for_state(state, self.n, self.max_time),
+        }
+    }
+
+    /// A note under the table when C is not the paper's C.
+    fn c_note(&self, states: &[State]) -> Option<String> {
+        let paper = Recipe {
+            c_dilation: 1.005,
+            c_collisions: 50.0,
+            ..*self
+        };
+        let changed =
+            self.c_dilation != paper.c_dilation || self.c_collisions != paper.c_collisions;
+        (changed && states.contains(&State::C)).then(|| {
+            format!(
+                "\nC was built with λ = {} and {} collisions per bead (the paper's C: λ = 1.005, 50), so its Δ/SE compare a variant with the paper's C. The paper's checks of the route (Sec. IV B 3): λ = 1.01 gives Φ ≃ 0.633, z* ≃ 4.54; no mixing gives z* ≃ 5.5.\n",
+                self.c_dilation, self.c_collisions
+            )
+        })
+    }
 }
 
 /// One finished sample.
@@ -84,6 +128,16 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     let pipeline = Pipeline::new(args.out.join("cache"));
 
+    let recipe = Recipe {
+        n,
+        max_time: args.max_time,
+        c_dilation: args.c_dilation,
+        c_collisions: args.c_collisions,
+    };
+    // Refuse a bad C parameter before hours of A are spent.
+    if states.contains(&State::C) {
+        recipe.procedure(State::C)?;
+    }
     let chains = job_chains(&states, samples);
     let jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
     let bars = Bars::new(&jobs, n);
@@ -95,7 +149,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
                 // In order: the state built on another finds it in the cache.
                 chain.iter().map(|&(state, index)| {
                     let seed = args.seed + index as u64;
-                    prepare_sample(&pipeline, state, index, seed, n, args.max_time, &bars)
+                    prepare_sample(&pipeline, &recipe, state, index, seed, &bars)
                 })
             })
             .collect()
@@ -122,6 +176,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         states: collect(&finished),
     };
     let mut md = table.markdown(&provenance);
+    md.extend(recipe.c_note(&states));
     md.push_str(&sample_lines(&finished));
     let json = table.json(&provenance);
     isopack_io::write_text(args.out.join("table-iv.md"), &md)?;
@@ -156,14 +211,13 @@ fn job_chains(states: &[State], samples: usize) -> Vec<Vec<(State, usize)>> {
 /// Prepares one sample through the cached pipeline and analyses it.
 fn prepare_sample(
     pipeline: &Pipeline,
+    recipe: &Recipe,
     state: State,
     index: usize,
     seed: u64,
-    n: usize,
-    max_time: f64,
     bars: &Bars,
 ) -> anyhow::Result<Sample> {
-    let procedure = Procedure::for_state(state, n, max_time)?;
+    let procedure = recipe.procedure(state)?;
     let bar = bars.get(state, index);
     let (packing, records) = pipeline
         .run(&procedure, seed, &mut |event| bar.event(&event))
