@@ -18,6 +18,8 @@
 //! Paper: Agnolin & Roux (2007), Sec. II A (material, eq. 21 for κ) and
 //! Sec. II B (the cell and the `r_i = L·s_i` coordinates).
 
+#[cfg(feature = "proptest")]
+pub mod arbitrary;
 mod cell;
 mod error;
 mod lattice;

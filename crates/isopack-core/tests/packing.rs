@@ -3,57 +3,14 @@
 //! (the bead or contact, the field).
 
 use isopack_core::{
-    Beads, Cell, ContactRecord, DVec3, Friction, Material, Packing, PackingError, ParamError,
-    BRANCH_TOLERANCE,
+    arbitrary, Beads, Cell, ContactRecord, DVec3, Friction, Material, Packing, PackingError,
+    ParamError, BRANCH_TOLERANCE,
 };
 use proptest::prelude::*;
 
-fn frac() -> impl Strategy<Value = DVec3> {
-    (0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
-}
-
-fn vec3() -> impl Strategy<Value = DVec3> {
-    (-1e3..1e3f64, -1e3..1e3f64, -1e3..1e3f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
-}
-
-prop_compose! {
-    /// n beads anywhere in a rectangular cell, every column populated,
-    /// contacts on random pairs with their branch the nearest-image
-    /// separation, random finite forces.
-    fn packing()(n in 2usize..12)
-        (s in prop::collection::vec(frac(), n),
-         columns in prop::collection::vec((vec3(), vec3(), vec3(), vec3()), n),
-         pairs in prop::collection::btree_set((0..n as u32, 0..n as u32), 1..30),
-         forces in prop::collection::vec((-10.0..10.0f64, vec3()), 30),
-         l in (0.5..20.0f64, 0.5..20.0f64, 0.5..20.0f64),
-         mu in prop_oneof![Just(0.0), 0.01..1.0f64, Just(f64::INFINITY)])
-        -> Packing
-    {
-        let cell = Cell::new(DVec3::new(l.0, l.1, l.2)).expect("valid cell");
-        let mut beads = Beads::at_rest(s);
-        for (b, (v, w, f, t)) in columns.into_iter().enumerate() {
-            beads.vel[b] = v;
-            beads.omega[b] = w;
-            beads.force[b] = f;
-            beads.torque[b] = t;
-        }
-        let contacts = pairs
-            .into_iter()
-            .filter(|(i, j)| i < j)
-            .zip(forces)
-            .map(|((i, j), (normal_force, tangential))| ContactRecord {
-                i,
-                j,
-                branch: cell.separation(beads.s[i as usize], beads.s[j as usize]),
-                normal_force,
-                tangential,
-            })
-            .filter(|c| c.branch != DVec3::ZERO)
-            .collect();
-        let friction = Friction::from_mu(mu).expect("valid mu");
-        let material = Material::from_kappa(39000.0, 0.3, friction, 0.98).expect("valid");
-        Packing { cell, beads, contacts, material }
-    }
+/// A valid packing with bead values and forces within ±1e3.
+fn packing() -> impl Strategy<Value = Packing> {
+    arbitrary::packing((-1e3..1e3f64).boxed())
 }
 
 /// One corruption of a valid packing, and the error it must give.

@@ -1,7 +1,7 @@
 //! Property tests: any valid packing round-trips bit for bit; any single
 //! damaged byte or truncation is detected.
 
-use isopack_core::{Beads, Cell, ContactRecord, DVec3, Friction, Material, Packing};
+use isopack_core::arbitrary;
 use isopack_io::{decode_snapshot, encode_snapshot, Provenance, Snapshot};
 use proptest::prelude::*;
 
@@ -15,56 +15,15 @@ fn finite() -> impl Strategy<Value = f64> {
     ]
 }
 
-fn vec3() -> impl Strategy<Value = DVec3> {
-    (finite(), finite(), finite()).prop_map(|(x, y, z)| DVec3::new(x, y, z))
-}
-
-fn frac() -> impl Strategy<Value = DVec3> {
-    (0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
-}
-
-prop_compose! {
-    fn snapshot()(n in 2usize..12)
-        (s in prop::collection::vec(frac(), n),
-         columns in prop::collection::vec((vec3(), vec3(), vec3(), vec3()), n),
-         pairs in prop::collection::btree_set((0..n as u32, 0..n as u32), 0..20),
-         forces in prop::collection::vec((finite(), vec3()), 20),
-         l in (0.5..10.0f64, 0.5..10.0f64, 0.5..10.0f64),
-         mu in prop_oneof![Just(0.0), 0.01..1.0f64, Just(f64::INFINITY)],
-         seed in any::<u64>())
-        -> Snapshot
-    {
-        let mut beads = Beads::at_rest(s);
-        for (b, (v, w, f, t)) in columns.into_iter().enumerate() {
-            beads.vel[b] = v;
-            beads.omega[b] = w;
-            beads.force[b] = f;
-            beads.torque[b] = t;
-        }
-        let cell = Cell::new(DVec3::new(l.0, l.1, l.2)).expect("valid cell");
-        let contacts = pairs
-            .into_iter()
-            .filter(|(i, j)| i < j)
-            .zip(forces)
-            .map(|((i, j), (normal_force, tangential))| ContactRecord {
-                i,
-                j,
-                branch: cell.separation(beads.s[i as usize], beads.s[j as usize]),
-                normal_force,
-                tangential,
-            })
-            .filter(|c| c.branch != DVec3::ZERO)
-            .collect();
-        let friction = Friction::from_mu(mu).expect("valid mu");
-        let packing = Packing {
-            cell,
-            beads,
-            contacts,
-            material: Material::from_kappa(181000.0, 0.3, friction, 0.98).expect("valid"),
-        };
+/// A valid packing with values of every magnitude, and its provenance.
+fn snapshot() -> impl Strategy<Value = Snapshot> {
+    (arbitrary::packing(finite().boxed()), any::<u64>()).prop_map(|(packing, seed)| {
         let provenance = Provenance::new("prop", "case", seed, &[seed]).expect("serialisable");
-        Snapshot { packing, provenance }
-    }
+        Snapshot {
+            packing,
+            provenance,
+        }
+    })
 }
 
 proptest! {
