@@ -1,6 +1,7 @@
 //! Integration tests of isopack-md: closed forms, conservation laws,
 //! brute-force references and invariances.
 
+mod bits;
 mod collision;
 mod common;
 mod compression;

@@ -2,6 +2,7 @@
 //! O(n²) minimum-image reference, the deforming-box rebuild criterion under
 //! adversarial moves, spatial reordering, determinism and bad input.
 
+mod bits;
 mod build;
 mod errors;
 mod order;

@@ -1,0 +1,51 @@
+//! Bit-compatibility with engine revision 7: a list build on a seeded dense
+//! system must list exactly the pairs, images and order it listed before
+//! the SIMD tokens (the hash below was computed on main at d191ebf).
+
+use isopack_core::{Cell, DVec3};
+use isopack_neighbors::{NeighborPair, VerletList};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// FNV-1a over the pairs' fields, in list order.
+pub fn fingerprint(pairs: &[NeighborPair]) -> u64 {
+    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
+    for p in pairs {
+        let image = p.image.map(|k| k as u8);
+        let bytes = (p.i.to_le_bytes().into_iter())
+            .chain(p.j.to_le_bytes())
+            .chain(image);
+        for byte in bytes {
+            hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    hash
+}
+
+/// 3000 random beads at Φ = 0.6 (overlaps allowed), some a period away.
+pub fn revision_7_system() -> (Cell, Vec<DVec3>) {
+    let n = 3000;
+    let cell = Cell::cubic_for_solid_fraction(n, 1.0, 0.6).expect("cell");
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let s = (0..n)
+        .map(|k| {
+            let p = DVec3::new(rng.random(), rng.random(), rng.random());
+            if k % 7 == 0 {
+                p + DVec3::new(1.0, -1.0, 0.0)
+            } else {
+                p
+            }
+        })
+        .collect();
+    (cell, s)
+}
+
+#[test]
+fn a_list_build_gives_the_bits_of_engine_revision_7() {
+    let (cell, s) = revision_7_system();
+    let mut list = VerletList::new(1.0, 0.1).expect("list");
+    list.build(&cell, &s).expect("build");
+    let hash = fingerprint(list.pairs());
+    println!("fingerprint {hash:#018x} of {} pairs", list.pairs().len());
+    assert_eq!(hash, 0xc7a8_96b2_d113_6eec);
+}
