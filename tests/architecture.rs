@@ -45,11 +45,15 @@ fn crate_dependencies() -> BTreeMap<String, Vec<String>> {
 /// The allowed internal edges, as drawn in docs/ARCHITECTURE.md.
 fn allowed(krate: &str) -> &'static [&'static str] {
     match krate {
-        "isopack-core" => &[],
-        "isopack-contact" | "isopack-neighbors" | "isopack-ed" | "isopack-io" | "isopack-structure" => {
-            &["isopack-core"]
-        }
-        "isopack-md" => &["isopack-core", "isopack-contact", "isopack-neighbors"],
+        "isopack-core" | "isopack-simd" => &[],
+        "isopack-contact" | "isopack-ed" | "isopack-io" | "isopack-structure" => &["isopack-core"],
+        "isopack-neighbors" => &["isopack-core", "isopack-simd"],
+        "isopack-md" => &[
+            "isopack-core",
+            "isopack-contact",
+            "isopack-neighbors",
+            "isopack-simd",
+        ],
         "isopack-rigidity" => &["isopack-core", "isopack-contact"],
         "isopack-prep" => &["isopack-core", "isopack-ed", "isopack-md", "isopack-io"],
         other => panic!("crate {other} is not in the architecture's DAG: add it to docs/ARCHITECTURE.md and here"),

@@ -3,6 +3,7 @@ use isopack_core::ParamError;
 use thiserror::Error;
 
 use isopack_neighbors::NeighborError;
+use isopack_simd::SimdError;
 
 /// Why an MD engine could not be built or a step could not be taken.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -84,4 +85,8 @@ pub enum MdError {
         /// The neighbour-list error.
         source: NeighborError,
     },
+    /// `ISOPACK_SIMD` asks for a level that is unknown or that this CPU
+    /// lacks.
+    #[error(transparent)]
+    Simd(#[from] SimdError),
 }

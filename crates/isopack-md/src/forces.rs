@@ -8,6 +8,9 @@ use isopack_contact::{
     lane, set_lane, ForceLanes, HertzMindlin, HistoryLanes, KinematicsLanes, LANES,
 };
 use isopack_neighbors::NeighborPair;
+#[cfg(target_arch = "x86_64")]
+use isopack_simd::Avx512;
+use isopack_simd::{Portable, Simd};
 use rayon::prelude::*;
 
 use crate::contacts::{load_lanes, ContactStore, Contacts, PairColumns};
@@ -61,9 +64,10 @@ impl Accumulator {
 }
 
 /// Evaluates all contacts into `acc` (one per chunk of the store, at least
-/// one), the chunks run on the current rayon pool.
+/// one), the chunks run on the current rayon pool, at the level `simd`.
 /// Chunk outputs are kept apart so the result does not depend on scheduling.
 pub(crate) fn evaluate_contacts(
+    simd: Simd,
     law: &HertzMindlin,
     view: &BeadView<'_>,
     store: &mut ContactStore,
@@ -77,9 +81,9 @@ pub(crate) fn evaluate_contacts(
     }
     let run = |contacts: &mut Contacts, acc: &mut Accumulator| {
         if frictional {
-            accumulate::<true>(law, view, contacts, acc);
+            accumulate::<true>(simd, law, view, contacts, acc);
         } else {
-            accumulate::<false>(law, view, contacts, acc);
+            accumulate::<false>(simd, law, view, contacts, acc);
         }
     };
     if acc.len() == 1 {
@@ -95,26 +99,27 @@ pub(crate) fn evaluate_contacts(
 /// separations and the pairs touching for the first time since the list
 /// build, which get slots; then the slots go through the contact law
 /// [`LANES`] at a time, as structures of arrays the compiler vectorises
-/// (AVX-512 where the processor has it, chosen at run time; the same bits
-/// either way, see `isopack_contact::update_lanes`). `FRICTION = false`
-/// skips slip, spin and torques (µ = 0).
-#[allow(
-    unsafe_code,
-    reason = "calling the AVX-512 build needs the run-time check"
-)]
+/// (recompiled for AVX-512 at that level; the same bits either way, see
+/// `isopack_contact::update_lanes`). `FRICTION = false` skips slip, spin
+/// and torques (µ = 0). The AVX2 level runs the portable build.
 fn accumulate<const FRICTION: bool>(
+    simd: Simd,
     law: &HertzMindlin,
     view: &BeadView<'_>,
     contacts: &mut Contacts,
     acc: &mut Accumulator,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the processor has AVX-512F, checked just above.
-        unsafe { accumulate_avx512::<FRICTION>(law, view, contacts, acc) };
+    if let Some(token) = simd.avx512() {
+        // SAFETY: an `Avx512` token exists only where run-time detection
+        // found AVX-512F.
+        #[allow(unsafe_code, reason = "calling the AVX-512 build")]
+        unsafe {
+            accumulate_avx512::<FRICTION>(token, law, view, contacts, acc);
+        }
         return;
     }
-    accumulate_on::<FRICTION, false>(law, view, contacts, acc);
+    accumulate_on::<FRICTION, _>(Portable, law, view, contacts, acc);
 }
 
 /// [`accumulate_on`] compiled for AVX-512F, with the gathers of [`simd`]:
@@ -125,24 +130,26 @@ fn accumulate<const FRICTION: bool>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn accumulate_avx512<const FRICTION: bool>(
+    token: Avx512,
     law: &HertzMindlin,
     view: &BeadView<'_>,
     contacts: &mut Contacts,
     acc: &mut Accumulator,
 ) {
-    accumulate_on::<FRICTION, true>(law, view, contacts, acc);
+    accumulate_on::<FRICTION, _>(token, law, view, contacts, acc);
 }
 
-/// The loop over one chunk; `AVX512 = true` only when called from
-/// [`accumulate_avx512`].
+/// The loop over one chunk, with the loads through bead indices of the
+/// level `S`.
 #[inline(always)]
-fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
+fn accumulate_on<const FRICTION: bool, S: Gathers>(
+    simd: S,
     law: &HertzMindlin,
     view: &BeadView<'_>,
     contacts: &mut Contacts,
     acc: &mut Accumulator,
 ) {
-    let new = find::<AVX512>(view, contacts);
+    let new = simd.find(view, contacts);
     for m in 0..new {
         let c = contacts.new[m] as usize;
         contacts.open_candidate(c);
@@ -150,12 +157,61 @@ fn accumulate_on<const FRICTION: bool, const AVX512: bool>(
     let mut batch = Batch::default();
     let mut sums = LaneSums::default();
     for (block, start) in (0..contacts.len()).step_by(LANES).enumerate() {
-        batch.gather::<FRICTION, AVX512>(view, contacts, start);
+        batch.gather::<FRICTION, S>(simd, view, contacts, start);
         batch.evaluate::<FRICTION>(law, view, &mut contacts.history[block]);
         batch.scatter::<FRICTION>(contacts, start, acc);
         sums.add(&batch);
     }
     sums.reduce_into(acc);
+}
+
+/// The loads of the contact loop through pair and bead indices, at one
+/// instruction level: portable, or explicit AVX-512 gathers ([`simd`]);
+/// the same bits either way.
+trait Gathers: Copy {
+    /// Geometry pass: the candidates (`contacts.candidates`) that touch
+    /// (|r_ij| < a), in `contacts.new`, ascending; returns how many.
+    /// `view.s` must not be empty.
+    fn find(self, view: &BeadView<'_>, contacts: &mut Contacts) -> usize;
+
+    /// The separations of the batch's pairs, and the velocities and spins
+    /// of their beads.
+    fn load<const FRICTION: bool>(self, batch: &mut Batch, view: &BeadView<'_>);
+}
+
+impl Gathers for Portable {
+    #[inline(always)]
+    fn find(self, view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
+        find_from(view, contacts, 0, 0)
+    }
+
+    #[inline(always)]
+    fn load<const FRICTION: bool>(self, batch: &mut Batch, view: &BeadView<'_>) {
+        batch.load::<FRICTION>(view);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Gathers for Avx512 {
+    /// Eight candidates at a time ([`simd::find_avx512`]).
+    #[inline(always)]
+    fn find(self, view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
+        // SAFETY: an `Avx512` token exists only where run-time detection
+        // found AVX-512F.
+        #[allow(unsafe_code, reason = "calling the AVX-512 geometry pass")]
+        unsafe {
+            simd::find_avx512(self, view, contacts)
+        }
+    }
+
+    #[inline(always)]
+    fn load<const FRICTION: bool>(self, batch: &mut Batch, view: &BeadView<'_>) {
+        // SAFETY: as in `find`; the bead indices are in range.
+        #[allow(unsafe_code, reason = "calling the AVX-512 gathers")]
+        unsafe {
+            simd::gather_avx512::<FRICTION>(self, batch, view);
+        }
+    }
 }
 
 /// Per-lane running sums of the virial and per-lane deepest deflections,
@@ -205,25 +261,6 @@ impl LaneSums {
     }
 }
 
-/// Geometry pass: the candidates (`contacts.candidates`) that touch
-/// (|r_ij| < a), in `contacts.new`, ascending; returns how many. `view.s`
-/// must not be empty. With `AVX512`, eight candidates at a time
-/// ([`simd::find_avx512`]); the same bits either way.
-#[inline(always)]
-#[allow(
-    unsafe_code,
-    reason = "the AVX-512 build, called only from accumulate_avx512"
-)]
-fn find<const AVX512: bool>(view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
-    #[cfg(target_arch = "x86_64")]
-    if AVX512 {
-        // SAFETY: `AVX512` is set only in `accumulate_avx512`, which runs
-        // after the processor was found to have AVX-512F.
-        return unsafe { simd::find_avx512(view, contacts) };
-    }
-    find_from(view, contacts, 0, 0)
-}
-
 /// Separation r_ij = L (s_j − s_i + image) of pair `k` of `pairs`, in a,
 /// in the order of the list build's own arithmetic
 /// ([`NeighborPair::image_shift`]).
@@ -246,7 +283,7 @@ fn touches(r: DVec3) -> bool {
     !apart
 }
 
-/// [`find`] one candidate at a time, from candidate `first`, with `new`
+/// [`Gathers::find`] one candidate at a time, from candidate `first`, with `new`
 /// found before it; branch-free (whether a pair touches is a coin toss the
 /// branch predictor loses).
 #[inline(always)]
@@ -285,16 +322,12 @@ struct Batch {
 
 impl Batch {
     /// Loads the slots `start ..` of the chunk; lanes past the end get two
-    /// beads apart (no force). With `AVX512`, the loads through bead indices
-    /// are gathers ([`simd::gather_avx512`]), same bits: r_ij is computed
-    /// as in [`separation`].
+    /// beads apart (no force). The loads through bead indices are those of
+    /// the level `S` (r_ij computed as in [`separation`] at every level).
     #[inline(always)]
-    #[allow(
-        unsafe_code,
-        reason = "the AVX-512 build, called only from accumulate_avx512"
-    )]
-    fn gather<const FRICTION: bool, const AVX512: bool>(
+    fn gather<const FRICTION: bool, S: Gathers>(
         &mut self,
+        simd: S,
         view: &BeadView<'_>,
         contacts: &Contacts,
         start: usize,
@@ -305,15 +338,7 @@ impl Batch {
         for (lanes, column) in self.image.iter_mut().zip(&slots.image) {
             *lanes = load_lanes(column, start, 0);
         }
-        #[cfg(target_arch = "x86_64")]
-        if AVX512 {
-            // SAFETY: as in `find`; the bead indices are in range.
-            unsafe { simd::gather_avx512::<FRICTION>(self, view) };
-        } else {
-            self.load::<FRICTION>(view);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.load::<FRICTION>(view);
+        simd.load::<FRICTION>(self, view);
         for l in (contacts.len() - start).min(LANES)..LANES {
             set_lane(&mut self.r, l, DVec3::new(2.0, 0.0, 0.0));
         }
@@ -405,7 +430,7 @@ impl Batch {
     }
 }
 
-#[cfg(all(test, target_arch = "x86_64"))]
+#[cfg(test)]
 mod tests {
     use super::*;
     use isopack_core::{Cell, Friction, Material};
@@ -420,12 +445,10 @@ mod tests {
             .collect()
     }
 
-    /// Runs `steps` evaluations of one chunk with `accumulate_with`, the
+    /// Runs three evaluations of one chunk at the level `simd`, the
     /// histories carried from one to the next, and returns everything the
     /// loop writes, formatted bit for bit.
-    fn evaluations(
-        accumulate_with: fn(&HertzMindlin, &BeadView<'_>, &mut Contacts, &mut Accumulator),
-    ) -> Vec<String> {
+    fn evaluations(simd: Simd) -> Vec<String> {
         let n = 300;
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let cell = Cell::cubic_for_solid_fraction(n, 1.0, 0.66).expect("cell");
@@ -454,7 +477,7 @@ mod tests {
                 dt: 1e-2 * f64::from(step),
             };
             acc.reset(n);
-            accumulate_with(&law, &view, &mut store.chunks[0], &mut acc);
+            accumulate::<true>(simd, &law, &view, &mut store.chunks[0], &mut acc);
             out.push(format!(
                 "{:?} {:?} {:?} {:?} {:?}",
                 acc.force,
@@ -467,26 +490,18 @@ mod tests {
         out
     }
 
-    /// The AVX-512 build of the contact loop gives the same bits as the
+    /// Every level of the contact loop this CPU has (the AVX-512 build
+    /// with its gathers, where available) gives the same bits as the
     /// portable one (IEEE operations, no fused multiply-add).
     #[test]
-    fn avx512_and_portable_loops_agree_bit_for_bit() {
-        if !std::arch::is_x86_feature_detected!("avx512f") {
-            eprintln!("no AVX-512 on this processor: nothing to compare");
-            return;
-        }
-        let portable = evaluations(accumulate_on::<true, false>);
-        let avx512 = evaluations(|law, view, contacts, acc| {
-            // SAFETY: AVX-512F was detected above.
-            #[allow(unsafe_code, reason = "the AVX-512 build needs the run-time check")]
-            unsafe {
-                accumulate_avx512::<true>(law, view, contacts, acc);
-            }
-        });
+    fn every_level_of_the_loop_gives_the_portable_bits() {
+        let portable = evaluations(Simd::Portable(Portable));
         assert!(
             portable[2].contains("ContactHistory"),
             "contacts are recorded"
         );
-        assert_eq!(portable, avx512);
+        for simd in isopack_simd::Level::available().filter_map(Simd::at) {
+            assert_eq!(evaluations(simd), portable, "{simd}");
+        }
     }
 }

@@ -1,3 +1,6 @@
+//! Errors of the neighbour list, each naming the field, axis or bead.
+
+use isopack_simd::SimdError;
 use thiserror::Error;
 
 /// Why a neighbour list could not be made. Each variant names the offending
@@ -63,4 +66,8 @@ pub enum NeighborError {
         /// Number of pairs found.
         count: usize,
     },
+    /// `ISOPACK_SIMD` asks for a level that is unknown or that this CPU
+    /// lacks.
+    #[error(transparent)]
+    Simd(#[from] SimdError),
 }

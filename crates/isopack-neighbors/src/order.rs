@@ -1,3 +1,6 @@
+//! Spatial (Morton) ordering of beads for cache locality, and the
+//! permutation helpers that apply and invert it.
+
 use glam::DVec3;
 use isopack_core::Cell;
 

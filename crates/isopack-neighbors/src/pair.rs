@@ -1,3 +1,5 @@
+//! A listed pair: its beads and the periodic image of j seen from i.
+
 use glam::DVec3;
 
 /// One neighbour pair of the half list, `i < j`.

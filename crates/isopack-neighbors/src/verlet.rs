@@ -1,5 +1,9 @@
+//! The Verlet half list: builds, the rebuild criterion in a deforming box,
+//! and the two largest displacements it rests on.
+
 use glam::DVec3;
 use isopack_core::Cell;
+use isopack_simd::Simd;
 
 use rayon::prelude::*;
 
@@ -65,12 +69,17 @@ pub struct VerletList {
     /// are several) and the pair indices in row order.
     joined: Vec<NeighborPair>,
     by_row: Vec<u32>,
+    /// The instruction level of the search and of the validity check.
+    simd: Simd,
 }
 
 impl VerletList {
     /// An empty list (never valid until built). `cutoff`: interaction range
     /// in bead diameters (1 for touching beads of diameter a = 1); `skin` δ:
-    /// extra range, in bead diameters. Both must be finite and > 0.
+    /// extra range, in bead diameters. Both must be finite and > 0. The
+    /// kernels run at the level `ISOPACK_SIMD` forces, or the best the CPU
+    /// has ([`Simd::from_env`]; an unknown or unsupported level is an
+    /// error).
     pub fn new(cutoff: f64, skin: f64) -> Result<Self, NeighborError> {
         for (field, value) in [("cutoff", cutoff), ("skin", skin)] {
             if !(value.is_finite() && value > 0.0) {
@@ -91,6 +100,7 @@ impl VerletList {
             parallel: false,
             joined: Vec::new(),
             by_row: Vec::new(),
+            simd: Simd::from_env()?,
         })
     }
 
@@ -154,15 +164,15 @@ impl VerletList {
         if self.slabs.len() != slabs {
             self.slabs.resize_with(slabs, SearchScratch::default);
         }
-        let bins = &self.bins;
+        let (bins, simd) = (&self.bins, self.simd);
         let slab_layers = |k: usize| k * layers / slabs..(k + 1) * layers / slabs;
         if slabs == 1 {
-            bins.search(0..layers, s, lengths, range, &mut self.slabs[0]);
+            bins.search(simd, 0..layers, s, lengths, range, &mut self.slabs[0]);
         } else {
             self.slabs
                 .par_iter_mut()
                 .enumerate()
-                .for_each(|(k, slab)| bins.search(slab_layers(k), s, lengths, range, slab));
+                .for_each(|(k, slab)| bins.search(simd, slab_layers(k), s, lengths, range, slab));
         }
     }
 
@@ -195,6 +205,17 @@ impl VerletList {
         self.parallel = parallel;
     }
 
+    /// Runs the kernels at the level `simd` from now on (every level gives
+    /// the same list, bit for bit, and the same validity answers).
+    pub fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
+    }
+
+    /// The instruction level of the kernels.
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
     /// True while no pair closer than `cutoff` can be missing from the list
     /// (the criterion in the type's doc). O(n), no allocation. `s` are the
     /// current positions, moved from those of the last build without
@@ -213,7 +234,7 @@ impl VerletList {
             return f64::NEG_INFINITY;
         }
         let lengths = cell.lengths();
-        let (largest, second) = two_largest_displacements(lengths, s, &self.reference);
+        let (largest, second) = two_largest_displacements(self.simd, lengths, s, &self.reference);
         let stretch = (lengths / self.reference_lengths).min_element();
         let allowance = ROUNDING_ALLOWANCE * (self.range() + lengths.max_element());
         let margin = stretch * self.range() - self.cutoff - allowance - (largest + second);
@@ -276,24 +297,32 @@ impl VerletList {
 }
 
 /// The two largest `|L·(s_i − s⁰_i)|` (real units), largest first; NaN if any
-/// displacement is NaN. On processors with AVX-512F the same code compiled
-/// for it (run-time choice); the same result either way.
-#[allow(
-    unsafe_code,
-    reason = "calling the AVX-512 build needs the run-time check"
-)]
-fn two_largest_displacements(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
+/// displacement is NaN. At the AVX-512 level the same code compiled for it;
+/// the same result either way.
+fn two_largest_displacements(
+    simd: Simd,
+    lengths: DVec3,
+    s: &[DVec3],
+    reference: &[DVec3],
+) -> (f64, f64) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the processor has AVX-512F, checked just above.
-        return unsafe { two_largest_avx512(lengths, s, reference) };
+    if let Some(token) = simd.avx512() {
+        // SAFETY: an `Avx512` token exists only where run-time detection
+        // found AVX-512F.
+        #[allow(unsafe_code, reason = "calling the AVX-512 build")]
+        return unsafe { two_largest_avx512(token, lengths, s, reference) };
     }
     two_largest(lengths, s, reference)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn two_largest_avx512(lengths: DVec3, s: &[DVec3], reference: &[DVec3]) -> (f64, f64) {
+fn two_largest_avx512(
+    _: isopack_simd::Avx512,
+    lengths: DVec3,
+    s: &[DVec3],
+    reference: &[DVec3],
+) -> (f64, f64) {
     two_largest(lengths, s, reference)
 }
 
@@ -391,9 +420,13 @@ impl TopTwo {
 mod tests {
     use super::*;
 
+    fn levels() -> impl Iterator<Item = Simd> {
+        isopack_simd::Level::available().filter_map(Simd::at)
+    }
+
     /// Against a sort, for lengths around a multiple of the group (the
-    /// remainder path), with ties; the build chosen at run time and the
-    /// portable one agree; a NaN makes both NaN.
+    /// remainder path), with ties; every level this CPU has agrees; a NaN
+    /// makes each NaN.
     #[test]
     fn two_largest_displacements_match_a_sort() {
         let lengths = DVec3::new(3.0, 4.0, 5.0);
@@ -408,11 +441,16 @@ mod tests {
             d.sort_by(|a, b| b.total_cmp(a));
             let expected = (d[0], d.get(1).copied().unwrap_or(0.0));
             assert_eq!(two_largest(lengths, &s, &reference), expected, "n = {n}");
-            assert_eq!(two_largest_displacements(lengths, &s, &reference), expected);
+            for simd in levels() {
+                let found = two_largest_displacements(simd, lengths, &s, &reference);
+                assert_eq!(found, expected, "{simd}");
+            }
         }
         let mut s = vec![DVec3::ZERO; 11];
         s[9].y = f64::NAN;
-        let (a, b) = two_largest_displacements(lengths, &s, &[DVec3::ZERO; 11]);
-        assert!(a.is_nan() && b.is_nan());
+        for simd in levels() {
+            let (a, b) = two_largest_displacements(simd, lengths, &s, &[DVec3::ZERO; 11]);
+            assert!(a.is_nan() && b.is_nan());
+        }
     }
 }

@@ -4,10 +4,13 @@
 //! kinetic sum per component slot (a single running sum would chain every
 //! addition on the last), and no early exit (a failed check is rare; the
 //! caller then looks for the bead). Compiled twice, portable and for
-//! AVX-512F, chosen at run time; the same IEEE operations either way, so
-//! the same bits.
+//! AVX-512F (at that level); the same IEEE operations either way, so the
+//! same bits.
 
 use glam::DVec3;
+#[cfg(target_arch = "x86_64")]
+use isopack_simd::Avx512;
+use isopack_simd::Simd;
 
 /// Beads per group.
 const GROUP: usize = 8;
@@ -25,13 +28,11 @@ pub(super) struct VelocityKick {
     pub limit2: f64,
 }
 
-/// Kicks `sdot` by `force`; returns Σ (L ṡ)² per axis after the kick, and
-/// whether every bead stayed within the limit (false also for NaN).
-#[allow(
-    unsafe_code,
-    reason = "calling the AVX-512 build needs the run-time check"
-)]
+/// Kicks `sdot` by `force`, at the level `simd`; returns Σ (L ṡ)² per axis
+/// after the kick, and whether every bead stayed within the limit (false
+/// also for NaN).
 pub(super) fn kick_velocities(
+    simd: Simd,
     kick: &VelocityKick,
     sdot: &mut [DVec3],
     mobility: &[f64],
@@ -39,9 +40,11 @@ pub(super) fn kick_velocities(
 ) -> (DVec3, bool) {
     let (sdot, force) = (flat_mut(sdot), flat(force));
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the processor has AVX-512F, checked just above.
-        return unsafe { velocities_avx512(kick, sdot, mobility, force) };
+    if let Some(token) = simd.avx512() {
+        // SAFETY: an `Avx512` token exists only where run-time detection
+        // found AVX-512F.
+        #[allow(unsafe_code, reason = "calling the AVX-512 build")]
+        return unsafe { velocities_avx512(token, kick, sdot, mobility, force) };
     }
     velocities(kick, sdot, mobility, force)
 }
@@ -62,6 +65,7 @@ fn per_slot(v: DVec3) -> [f64; SLOTS] {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn velocities_avx512(
+    _: Avx512,
     kick: &VelocityKick,
     sdot: &mut [f64],
     mobility: &[f64],
@@ -123,25 +127,29 @@ impl Sums {
     }
 }
 
-/// Kicks `omega` by `hi m Γ` (`hi` = h/I); returns whether every spin is
-/// finite.
-#[allow(
-    unsafe_code,
-    reason = "calling the AVX-512 build needs the run-time check"
-)]
-pub(super) fn kick_spins(hi: f64, omega: &mut [DVec3], mobility: &[f64], torque: &[DVec3]) -> bool {
+/// Kicks `omega` by `hi m Γ` (`hi` = h/I), at the level `simd`; returns
+/// whether every spin is finite.
+pub(super) fn kick_spins(
+    simd: Simd,
+    hi: f64,
+    omega: &mut [DVec3],
+    mobility: &[f64],
+    torque: &[DVec3],
+) -> bool {
     let (omega, torque) = (flat_mut(omega), flat(torque));
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        // SAFETY: the processor has AVX-512F, checked just above.
-        return unsafe { spins_avx512(hi, omega, mobility, torque) };
+    if let Some(token) = simd.avx512() {
+        // SAFETY: an `Avx512` token exists only where run-time detection
+        // found AVX-512F.
+        #[allow(unsafe_code, reason = "calling the AVX-512 build")]
+        return unsafe { spins_avx512(token, hi, omega, mobility, torque) };
     }
     spins(hi, omega, mobility, torque)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn spins_avx512(hi: f64, omega: &mut [f64], mobility: &[f64], torque: &[f64]) -> bool {
+fn spins_avx512(_: Avx512, hi: f64, omega: &mut [f64], mobility: &[f64], torque: &[f64]) -> bool {
     spins(hi, omega, mobility, torque)
 }
 
@@ -172,6 +180,9 @@ fn spin_group(hi: f64, w: &mut [f64], m: &[f64], t: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use isopack_simd::{Level, Portable};
+
+    const PORTABLE: Simd = Simd::Portable(Portable);
 
     fn beads(n: usize) -> (Vec<DVec3>, Vec<f64>, Vec<DVec3>) {
         let v = (0..n)
@@ -197,7 +208,7 @@ mod tests {
             let expected: Vec<DVec3> = (0..n)
                 .map(|b| v[b] + (kick.h * m[b]) * f[b] * (1.0 / kick.lengths))
                 .collect();
-            let (sum, within) = kick_velocities(&kick, &mut v, &m, &f);
+            let (sum, within) = kick_velocities(PORTABLE, &kick, &mut v, &m, &f);
             assert_eq!(v, expected);
             let plain: DVec3 = v.iter().map(|v| (*v * kick.lengths).powf(2.0)).sum();
             assert!((sum - plain).length() <= 1e-12 * plain.length());
@@ -205,41 +216,43 @@ mod tests {
         }
         let (mut v, m, mut f) = beads(21);
         f[13].y = f64::NAN; // a mobile bead (every fifth is frozen)
-        assert!(!kick_velocities(&kick, &mut v, &m, &f).1);
+        assert!(!kick_velocities(PORTABLE, &kick, &mut v, &m, &f).1);
         let (mut v, m, mut f) = beads(21);
         f[19].x = 1e6; // mobile
-        assert!(!kick_velocities(&kick, &mut v, &m, &f).1);
+        assert!(!kick_velocities(PORTABLE, &kick, &mut v, &m, &f).1);
     }
 
-    /// The build chosen at run time (AVX-512 here when the processor has
-    /// it) and the portable one give the same bits.
+    /// Every level this CPU has (AVX-512 where available) gives the bits
+    /// of the portable build.
     #[test]
-    fn dispatched_and_portable_kicks_agree_bit_for_bit() {
+    fn every_level_of_the_kicks_gives_the_portable_bits() {
         let kick = VelocityKick {
             h: 0.37,
             lengths: DVec3::new(9.0, 10.0, 13.0),
             limit2: 1.0,
         };
-        let (mut a, m, f) = beads(37);
-        let mut b = a.clone();
-        let sums = (
-            velocities(&kick, flat_mut(&mut a), &m, flat(&f)),
-            kick_velocities(&kick, &mut b, &m, &f),
-        );
-        assert_eq!(sums.0, sums.1);
-        assert_eq!(a, b);
-        let (mut wa, m, t) = beads(37);
-        let mut wb = wa.clone();
-        let portable = spins(0.3, flat_mut(&mut wa), &m, flat(&t));
-        assert_eq!(portable, kick_spins(0.3, &mut wb, &m, &t));
-        assert_eq!(wa, wb);
+        for simd in Level::available().filter_map(Simd::at) {
+            let (mut a, m, f) = beads(37);
+            let mut b = a.clone();
+            let sums = (
+                velocities(&kick, flat_mut(&mut a), &m, flat(&f)),
+                kick_velocities(simd, &kick, &mut b, &m, &f),
+            );
+            assert_eq!(sums.0, sums.1, "{simd}");
+            assert_eq!(a, b, "{simd}");
+            let (mut wa, m, t) = beads(37);
+            let mut wb = wa.clone();
+            let portable = spins(0.3, flat_mut(&mut wa), &m, flat(&t));
+            assert_eq!(portable, kick_spins(simd, 0.3, &mut wb, &m, &t));
+            assert_eq!(wa, wb, "{simd}");
+        }
     }
 
     #[test]
     fn spin_kick_reports_a_non_finite_spin() {
         let (mut w, m, mut t) = beads(13);
-        assert!(kick_spins(0.1, &mut w, &m, &t));
+        assert!(kick_spins(PORTABLE, 0.1, &mut w, &m, &t));
         t[12].z = f64::INFINITY;
-        assert!(!kick_spins(0.1, &mut w, &m, &t));
+        assert!(!kick_spins(PORTABLE, 0.1, &mut w, &m, &t));
     }
 }

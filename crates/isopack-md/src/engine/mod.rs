@@ -20,6 +20,7 @@ use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
 use isopack_neighbors::VerletList;
+use isopack_simd::Simd;
 use kick::{kick_spins, kick_velocities, VelocityKick};
 use setup::{bead_index, check_packing, mobility, thread_pool};
 
@@ -92,6 +93,8 @@ pub struct Md {
     time: f64,
     /// Pool of the contact loop, when it runs on more than one thread.
     pool: Option<Arc<ThreadPool>>,
+    /// Instruction level of the contact loop, the kicks and the list.
+    simd: Simd,
     /// Diagnostics scratch: elastic net force and moment per bead.
     scratch_force: Vec<DVec3>,
     scratch_torque: Vec<DVec3>,
@@ -107,8 +110,12 @@ impl Md {
     /// Forces are evaluated at once, without advancing time (so a lower µ
     /// in `params` already caps the restored tangential forces). A
     /// `Packing` does not carry the cell rate L̇: a stress-controlled run
-    /// resumed from one starts with the cell at rest.
+    /// resumed from one starts with the cell at rest. The kernels run at
+    /// the level `ISOPACK_SIMD` forces, or the best the CPU has
+    /// ([`Simd::from_env`]: an unknown or unsupported level is
+    /// [`MdError::Simd`]).
     pub fn new(packing: Packing, params: MdParams) -> Result<Md, MdError> {
+        let simd = Simd::from_env()?;
         params.validate()?;
         let n = check_packing(&packing)?;
         let mobility = mobility(&params, n)?;
@@ -149,6 +156,7 @@ impl Md {
                 .map_err(|source| MdError::Neighbors { step: 0, source })?,
             acc: vec![Accumulator::default(); params.threads],
             pool: thread_pool(params.threads)?,
+            simd,
             params,
             dt,
             cell,
@@ -289,6 +297,18 @@ impl Md {
         self.cell_rate
     }
 
+    /// Runs the kernels (contact loop, kicks, neighbour list) at the level
+    /// `simd` from now on: every level gives the same bits.
+    pub fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
+        self.neighbors.set_simd(simd);
+    }
+
+    /// The instruction level of the kernels.
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
     /// The parameters in force.
     pub fn params(&self) -> &MdParams {
         &self.params
@@ -346,7 +366,8 @@ impl Md {
             limit2: limit * limit,
         };
         let acc = &self.acc[0];
-        let (kinetic, within) = kick_velocities(&kick, &mut self.sdot, &self.mobility, &acc.force);
+        let (kinetic, within) =
+            kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, &acc.force);
         if !within {
             let speeding = |v: &DVec3| {
                 let within = (*v * l).length_squared() <= kick.limit2;
@@ -357,7 +378,7 @@ impl Md {
         }
         if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            if !kick_spins(hi, &mut self.omega, &self.mobility, &acc.torque) {
+            if !kick_spins(self.simd, hi, &mut self.omega, &self.mobility, &acc.torque) {
                 let b = self.omega.iter().position(|w| !w.is_finite());
                 return Err(MdError::NonFinite {
                     step: self.step,
@@ -451,9 +472,10 @@ impl Md {
             dt,
         };
         let (law, store, acc) = (&self.law, &mut self.store, &mut self.acc);
+        let simd = self.simd;
         match &self.pool {
-            None => evaluate_contacts(law, &view, store, acc),
-            Some(pool) => pool.install(|| evaluate_contacts(law, &view, store, acc)),
+            None => evaluate_contacts(simd, law, &view, store, acc),
+            Some(pool) => pool.install(|| evaluate_contacts(simd, law, &view, store, acc)),
         }
         let (first, rest) = self.acc.split_at_mut(1);
         let total = &mut first[0];

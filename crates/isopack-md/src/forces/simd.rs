@@ -11,23 +11,22 @@ use std::arch::x86_64::{
     _mm_loadl_epi64, _CMP_NGE_UQ,
 };
 
+use isopack_simd::Avx512;
+
 use super::{find_from, Batch, BeadView, Contacts, LANES};
 
 /// Pairs per group: one 512-bit register of f64.
 const GROUP: usize = 8;
 
-/// [`super::find`] eight candidates at a time, the rest one at a time. The
-/// same IEEE operations in the same order as [`find_from`], so the same
-/// bits.
-///
-/// # Safety
-/// The processor must have AVX-512F.
+/// [`super::Gathers::find`] eight candidates at a time, the rest one at a
+/// time. The same IEEE operations in the same order as [`find_from`], so
+/// the same bits. Calling it needs the [`Avx512`] token.
 #[target_feature(enable = "avx512f")]
 #[allow(
     unsafe_code,
     reason = "gathers through bead indices and unaligned column loads"
 )]
-pub(super) unsafe fn find_avx512(view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
+pub(super) fn find_avx512(_: Avx512, view: &BeadView<'_>, contacts: &mut Contacts) -> usize {
     let pairs = &contacts.candidates;
     let groups = pairs.len() / GROUP;
     let lane_offsets = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -105,15 +104,17 @@ fn vector_offsets(b: __m256i, last: __m256i) -> __m256i {
 }
 
 /// [`Batch::load`] eight lanes at a time: r_ij of the lanes' pairs, and
-/// L (ṡ_i − ṡ_j) and ω_i + ω_j of their beads.
-///
-/// # Safety
-/// The processor must have AVX-512F; the batch's bead indices must be in
-/// range (they are clamped anyway).
+/// L (ṡ_i − ṡ_j) and ω_i + ω_j of their beads. Calling it needs the
+/// [`Avx512`] token; bead indices out of range are clamped to the last
+/// bead.
 #[inline]
 #[target_feature(enable = "avx512f")]
 #[allow(unsafe_code, reason = "gathers through bead indices")]
-pub(super) unsafe fn gather_avx512<const FRICTION: bool>(batch: &mut Batch, view: &BeadView<'_>) {
+pub(super) fn gather_avx512<const FRICTION: bool>(
+    _: Avx512,
+    batch: &mut Batch,
+    view: &BeadView<'_>,
+) {
     let last = _mm256_set1_epi32(view.s.len() as i32 - 1);
     let (sdot, omega) = (
         view.sdot.as_ptr().cast::<f64>(),

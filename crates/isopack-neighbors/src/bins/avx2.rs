@@ -16,6 +16,8 @@ use std::arch::x86_64::{
 };
 use std::ops::Range;
 
+use isopack_simd::Avx2;
+
 use super::lanes::{Chunk, HitWriter, Probe, CHUNK, KEPT_LANES, UNSURE};
 
 /// One chunk in registers: coordinates, sorted indices and the lanes that
@@ -30,16 +32,16 @@ struct Lanes {
 /// of `homes` to `hits`, as [`avx512::test_group`](super::avx512) does:
 /// the lanes after the home entry closer than the `keep` threshold,
 /// flagged [`UNSURE`] at or beyond `sure`, the low chunk's first.
-/// `KERNEL` is the probe's marker, AVX2 here.
-///
-/// # Safety
-///
-/// The CPU must support AVX2, FMA and POPCNT.
+/// Calling it needs the [`Avx2`] token (the probe's).
 #[target_feature(enable = "avx2,fma,popcnt")]
 #[inline]
-#[allow(unsafe_code)]
-pub(super) unsafe fn test_group<const KERNEL: u8>(
-    probe: &Probe<KERNEL>,
+#[allow(
+    unsafe_code,
+    reason = "unaligned loads of the chunks and of the lane table"
+)]
+pub(super) fn test_group(
+    _: Avx2,
+    probe: &Probe<Avx2>,
     chunks: [Chunk; 2],
     homes: Range<u32>,
     hits: &mut HitWriter,
@@ -81,8 +83,7 @@ pub(super) unsafe fn test_group<const KERNEL: u8>(
             // SAFETY: a row of the table is eight `u32`.
             let order = unsafe { _mm256_loadu_si256(KEPT_LANES[kept as usize].as_ptr().cast()) };
             let packed = _mm256_permutevar8x32_epi32(tagged, order);
-            // SAFETY: the CPU has AVX2 (this function's contract).
-            unsafe { hits.push_permuted(packed, kept.count_ones(), index) };
+            hits.push_permuted(packed, kept.count_ones(), index);
         }
     }
 }

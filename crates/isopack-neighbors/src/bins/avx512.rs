@@ -25,6 +25,8 @@ use std::arch::x86_64::{
 };
 use std::ops::Range;
 
+use isopack_simd::Avx512;
+
 use super::lanes::{Chunk, HitWriter, Probe, CHUNK, UNSURE};
 use super::Entry;
 use crate::NeighborPair;
@@ -33,16 +35,13 @@ use crate::NeighborPair;
 /// of `homes` to `hits`: the lanes after the home entry (this drops the
 /// home cell's entries up to the home bead; every other strip lies after
 /// the home cell) closer than the `keep` threshold, flagged [`UNSURE`] at
-/// or beyond `sure`. `KERNEL` is the probe's marker, AVX-512 here.
-///
-/// # Safety
-///
-/// The CPU must support AVX-512F, BMI2 and POPCNT.
+/// or beyond `sure`. Calling it needs the [`Avx512`] token (the probe's).
 #[target_feature(enable = "avx512f,bmi2,popcnt")]
 #[inline]
-#[allow(unsafe_code)]
-pub(super) unsafe fn test_group<const KERNEL: u8>(
-    probe: &Probe<KERNEL>,
+#[allow(unsafe_code, reason = "unaligned loads of the two chunks")]
+pub(super) fn test_group(
+    _: Avx512,
+    probe: &Probe<Avx512>,
     [low, high]: [Chunk; 2],
     homes: Range<u32>,
     hits: &mut HitWriter,
@@ -86,9 +85,7 @@ pub(super) unsafe fn test_group<const KERNEL: u8>(
         let kept = _mm512_mask_cmp_ps_mask::<_CMP_LT_OQ>(after, d2, keep);
         let unsure = _mm512_cmp_ps_mask::<_CMP_NLT_UQ>(d2, sure) & kept;
         let tagged = _mm512_mask_or_epi32(partners, unsure, partners, unsure_bit);
-        // SAFETY: the CPU has AVX-512F and POPCNT (this function's
-        // contract).
-        unsafe { hits.push_compressed(tagged, kept, index) };
+        hits.push_compressed(tagged, kept, index);
     }
 }
 
@@ -130,14 +127,15 @@ const fn interleave() -> [[[i32; 16]; 2]; 3] {
 /// (`partner[k]`, `home[k]`, sorted indices into `entries`), as
 /// [`pair_of`](super::search) forms them, and to `unsure` the indices of
 /// those flagged [`UNSURE`]; returns how many hits it converted. `pairs`
-/// must have room for them (the caller reserved `n`).
-///
-/// # Safety
-///
-/// The CPU must support AVX-512F.
+/// must have room for them (the caller reserved `n`). Calling it needs the
+/// [`Avx512`] token.
 #[target_feature(enable = "avx512f")]
-#[allow(unsafe_code)]
-pub(super) unsafe fn convert(
+#[allow(
+    unsafe_code,
+    reason = "gathers of entries, unaligned loads and stores into reserved capacity"
+)]
+pub(super) fn convert(
+    _: Avx512,
     entries: &[Entry],
     partner: &[u32],
     home: &[u32],
@@ -152,6 +150,7 @@ pub(super) unsafe fn convert(
     assert!(spare.len() >= blocks * BLOCK);
     let out = spare.as_mut_ptr().cast::<u32>();
     let table = entries.as_ptr().cast::<i64>();
+    // SAFETY: a table row is sixteen `i32` (64 bytes), loaded unaligned.
     let load = |v: &[i32; 16]| unsafe { _mm512_loadu_si512(v.as_ptr().cast()) };
     let (beads, offsets) = (load(&BEADS), load(&OFFSETS));
     let interleave = INTERLEAVE.map(|r| r.map(|v| load(&v)));

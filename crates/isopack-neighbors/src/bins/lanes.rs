@@ -184,14 +184,17 @@ impl HitWriter<'_> {
     /// the home index in every lane; the kept lanes are packed by
     /// `vpcompressd` (in lane order, like the table).
     ///
-    /// # Safety
-    ///
-    /// The CPU must support AVX-512F and POPCNT.
+    /// Called only from the intrinsics test of that level (a safe
+    /// `#[target_feature]` function: the compiler checks that its callers
+    /// have the instructions).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,popcnt")]
     #[inline]
-    #[allow(unsafe_code)]
-    pub(super) unsafe fn push_compressed(
+    #[allow(
+        unsafe_code,
+        reason = "unaligned vector stores into the reserved slots"
+    )]
+    pub(super) fn push_compressed(
         &mut self,
         partners: std::arch::x86_64::__m512i,
         keep: u16,
@@ -220,14 +223,17 @@ impl HitWriter<'_> {
     /// set where needed) first, in lane order, `home` the home index in
     /// every lane.
     ///
-    /// # Safety
-    ///
-    /// The CPU must support AVX2.
+    /// Called only from the intrinsics test of that level (a safe
+    /// `#[target_feature]` function: the compiler checks that its callers
+    /// have the instructions).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline]
-    #[allow(unsafe_code)]
-    pub(super) unsafe fn push_permuted(
+    #[allow(
+        unsafe_code,
+        reason = "unaligned vector stores into the reserved slots"
+    )]
+    pub(super) fn push_permuted(
         &mut self,
         kept: std::arch::x86_64::__m256i,
         count: u32,
@@ -265,71 +271,29 @@ fn slots<const K: usize>(column: &mut [u32], first: usize) -> &mut [u32; K] {
     slots
 }
 
-/// Group test of the portable code.
-pub(super) const PORTABLE: u8 = 0;
-/// Group test written with AVX2 and FMA intrinsics
-/// ([`avx2::test_group`](super::avx2::test_group)).
-pub(super) const AVX2: u8 = 1;
-/// Group test written with AVX-512 intrinsics
-/// ([`avx512::test_group`](super::avx512::test_group)).
-pub(super) const AVX512: u8 = 2;
-
-/// Whether this CPU has what the intrinsics kernel `kernel` needs
-/// ([`AVX512`]: AVX-512F, BMI2, POPCNT; [`AVX2`]: AVX2, FMA, POPCNT;
-/// [`PORTABLE`] always), checked at run time (the answer is cached).
-pub(super) fn cpu_has(kernel: u8) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::is_x86_feature_detected as has;
-        match kernel {
-            AVX512 => has!("avx512f") && has!("bmi2") && has!("popcnt"),
-            AVX2 => has!("avx2") && has!("fma") && has!("popcnt"),
-            _ => true,
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        !matches!(kernel, AVX512 | AVX2)
-    }
-}
-
 /// What the distance test needs: the coordinate columns, cut to one
 /// common length so that one bounds check serves all loads of a group,
-/// and the thresholds. `KERNEL`: which group test runs ([`PORTABLE`],
-/// [`AVX2`] or [`AVX512`]); a probe for an intrinsics test is made only by
-/// the search compiled for those instructions, after the CPU was checked.
+/// the thresholds, and the token of the instruction level whose group test
+/// runs (`GroupTest` in the search): a probe for an intrinsics test
+/// carries the proof that the CPU has those instructions.
 #[derive(Clone, Copy)]
-pub(super) struct Probe<'a, const KERNEL: u8> {
+pub(super) struct Probe<'a, S> {
     pub(super) columns: [&'a [f32]; 3],
     pub(super) limits: Thresholds,
+    pub(super) simd: S,
 }
 
-impl<'a> Probe<'a, PORTABLE> {
+impl<'a, S> Probe<'a, S> {
     /// The probe of a search over `bins` for pairs closer than `range` in
-    /// a box of `lengths`.
-    pub(super) fn new(bins: &'a Bins, lengths: DVec3, range: f64) -> Self {
+    /// a box of `lengths`, testing at the level of `simd`.
+    pub(super) fn new(bins: &'a Bins, lengths: DVec3, range: f64, simd: S) -> Self {
         let columns = [&bins.x, &bins.y, &bins.z];
         let len = columns.iter().map(|c| c.len()).min().unwrap_or(0);
         Probe {
             columns: columns.map(|c| &c[..len]),
             limits: Thresholds::new(lengths, range),
+            simd,
         }
-    }
-
-    /// The same probe testing with AVX-512 intrinsics; for the search
-    /// compiled for AVX-512 only.
-    #[cfg(target_arch = "x86_64")]
-    pub(super) fn for_avx512(self) -> Probe<'a, AVX512> {
-        let Probe { columns, limits } = self;
-        Probe { columns, limits }
-    }
-
-    /// The same probe testing with AVX2 intrinsics; for the search compiled
-    /// for AVX2 and FMA only.
-    #[cfg(target_arch = "x86_64")]
-    pub(super) fn for_avx2(self) -> Probe<'a, AVX2> {
-        let Probe { columns, limits } = self;
-        Probe { columns, limits }
     }
 }
 
@@ -339,7 +303,7 @@ pub(super) struct Group {
     chunks: [Chunk; 2],
 }
 
-impl<const KERNEL: u8> Probe<'_, KERNEL> {
+impl<S> Probe<'_, S> {
     /// The group of the chunks `chunks`.
     #[inline(always)]
     pub(super) fn group(&self, chunks: [Chunk; 2]) -> Group {

@@ -1,3 +1,6 @@
+//! Linked cells in fractional coordinates with ghost layers, binned into
+//! cell-ordered f32 columns for the pair search.
+
 use std::ops::Range;
 
 use glam::DVec3;

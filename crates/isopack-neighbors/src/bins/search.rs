@@ -8,7 +8,11 @@ use std::ops::Range;
 
 use glam::DVec3;
 
-use super::lanes::{cpu_has, Chunk, HitWriter, Hits, Probe, AVX2, AVX512, CHUNK, PORTABLE, UNSURE};
+#[cfg(target_arch = "x86_64")]
+use isopack_simd::{Avx2, Avx512};
+use isopack_simd::{Portable, Simd};
+
+use super::lanes::{Chunk, HitWriter, Hits, Probe, CHUNK, UNSURE};
 use super::{packed, Bins, Entry};
 use crate::NeighborPair;
 
@@ -42,71 +46,66 @@ impl Bins {
     /// distance, real units, measured as [`NeighborPair`] says from the
     /// positions `s` that were binned) whose first-found member lies in the
     /// z-layers `layers`, each once, `i < j`, in search order. Over all
-    /// layers this is every pair once. Runs the search compiled for AVX-512
-    /// (with BMI2 and POPCNT) or AVX2 (with FMA and POPCNT), groups tested
-    /// by intrinsics, if the CPU has them (checked at run time; the same
-    /// pairs in the same order as the portable code).
+    /// layers this is every pair once. At the level `simd`: the search
+    /// compiled for AVX-512 (with BMI2 and POPCNT) or AVX2 (with FMA and
+    /// POPCNT), groups tested by intrinsics, or the portable code; the same
+    /// pairs in the same order at every level.
     pub(crate) fn search(
         &self,
+        simd: Simd,
         layers: Range<usize>,
         s: &[DVec3],
         lengths: DVec3,
         range: f64,
         scratch: &mut SearchScratch,
     ) {
-        let probe = Probe::new(self, lengths, range);
         let hits = &mut scratch.hits;
-        // One arm per kernel, the best the CPU has first (the intrinsics
-        // arms exist on x86-64 only).
-        match () {
-            // SAFETY (both): `cpu_has` checked that the CPU has what the
-            // build needs.
+        match simd {
             #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            () if cpu_has(AVX512) => unsafe { self.search_avx512(layers, &probe, hits) },
+            Simd::Avx512(token) => {
+                let probe = Probe::new(self, lengths, range, token);
+                // SAFETY: the probe carries an `Avx512` token, made only
+                // where run-time detection found what the build needs.
+                #[allow(unsafe_code, reason = "calling the AVX-512 build")]
+                unsafe {
+                    self.search_avx512(layers, &probe, hits);
+                }
+            }
             #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            () if cpu_has(AVX2) => unsafe { self.search_avx2(layers, &probe, hits) },
-            () => self.search_layers(layers, &probe, hits),
+            Simd::Avx2(token) => {
+                let probe = Probe::new(self, lengths, range, token);
+                // SAFETY: the probe carries an `Avx2` token, made only
+                // where run-time detection found what the build needs.
+                #[allow(unsafe_code, reason = "calling the AVX2 build")]
+                unsafe {
+                    self.search_avx2(layers, &probe, hits);
+                }
+            }
+            _ => self.search_layers(layers, &Probe::new(self, lengths, range, Portable), hits),
         }
-        self.convert(scratch, s, lengths, range);
+        self.convert(simd, scratch, s, lengths, range);
     }
 
     /// [`Bins::search_layers`] compiled for AVX-512, its groups tested by
     /// [`avx512::test_group`](super::avx512::test_group).
-    ///
-    /// # Safety
-    ///
-    /// The CPU must support AVX-512F, BMI2 and POPCNT.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,bmi2,popcnt")]
-    #[allow(unsafe_code)]
-    unsafe fn search_avx512(&self, layers: Range<usize>, probe: &Probe<PORTABLE>, hits: &mut Hits) {
-        self.search_layers(layers, &probe.for_avx512(), hits);
+    fn search_avx512(&self, layers: Range<usize>, probe: &Probe<Avx512>, hits: &mut Hits) {
+        self.search_layers(layers, probe, hits);
     }
 
     /// [`Bins::search_layers`] compiled for AVX2 and FMA, its groups tested
     /// by [`avx2::test_group`](super::avx2::test_group).
-    ///
-    /// # Safety
-    ///
-    /// The CPU must support AVX2, FMA and POPCNT.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
-    #[allow(unsafe_code)]
-    unsafe fn search_avx2(&self, layers: Range<usize>, probe: &Probe<PORTABLE>, hits: &mut Hits) {
-        self.search_layers(layers, &probe.for_avx2(), hits);
+    fn search_avx2(&self, layers: Range<usize>, probe: &Probe<Avx2>, hits: &mut Hits) {
+        self.search_layers(layers, probe, hits);
     }
 
     /// The kept candidates of the home cells of `layers`, in search order
     /// (cells x fastest, groups, home beads, lanes).
     #[inline(always)]
-    fn search_layers<const KERNEL: u8>(
-        &self,
-        layers: Range<usize>,
-        probe: &Probe<KERNEL>,
-        hits: &mut Hits,
-    ) {
+    fn search_layers<S: GroupTest>(&self, layers: Range<usize>, probe: &Probe<S>, hits: &mut Hits) {
         let (ext_x, layer) = self.strides();
         let rows = FULL_ROWS.map(|(oy, oz)| oz * layer as isize + oy * ext_x as isize);
         hits.len = 0;
@@ -125,11 +124,11 @@ impl Bins {
     /// strips centred at `home + rows[k]`, cut into chunks and paired into
     /// groups, each group loaded once for all home beads of the cell.
     #[inline(always)]
-    fn search_cell<const KERNEL: u8>(
+    fn search_cell<S: GroupTest>(
         &self,
         home: usize,
         rows: &[isize; 4],
-        probe: &Probe<KERNEL>,
+        probe: &Probe<S>,
         hits: &mut Hits,
     ) {
         let homes = self.start[home]..self.start[home + 1];
@@ -162,22 +161,29 @@ impl Bins {
                 };
                 match pending.take() {
                     None => pending = Some(chunk),
-                    Some(low) => test_group(probe, [low, chunk], homes.clone(), &mut hits),
+                    Some(low) => S::test_group(probe, [low, chunk], homes.clone(), &mut hits),
                 }
                 start += CHUNK as u32;
             }
         }
         if let Some(low) = pending {
             let empty = Chunk { len: 0, ..low };
-            test_group(probe, [low, empty], homes, &mut hits);
+            S::test_group(probe, [low, empty], homes, &mut hits);
         }
     }
 
     /// The half-list entries of the kept candidates, in hit order (16 at a
-    /// time by [`avx512::convert`](super::avx512::convert) where the CPU
-    /// has AVX-512, the rest by [`pair_of`]); then the candidates flagged
+    /// time by [`avx512::convert`](super::avx512::convert) at the AVX-512
+    /// level, the rest by [`pair_of`]); then the candidates flagged
     /// [`UNSURE`] that the f64 test rejects are marked `i = j`.
-    fn convert(&self, scratch: &mut SearchScratch, s: &[DVec3], lengths: DVec3, range: f64) {
+    fn convert(
+        &self,
+        simd: Simd,
+        scratch: &mut SearchScratch,
+        s: &[DVec3],
+        lengths: DVec3,
+        range: f64,
+    ) {
         let SearchScratch {
             hits,
             pairs,
@@ -191,11 +197,12 @@ impl Bins {
         pairs.reserve(n);
         let mut done = 0;
         #[cfg(target_arch = "x86_64")]
-        if cpu_has(AVX512) {
-            // SAFETY: the CPU has AVX-512F, checked just above.
-            #[allow(unsafe_code)]
+        if let Some(token) = simd.avx512() {
+            // SAFETY: an `Avx512` token exists only where run-time
+            // detection found AVX-512F.
+            #[allow(unsafe_code, reason = "calling the AVX-512 conversion")]
             unsafe {
-                done = super::avx512::convert(entry, partner, home, pairs, unsure);
+                done = super::avx512::convert(token, entry, partner, home, pairs, unsure);
             }
         }
         let rest = partner[done..].iter().zip(&home[done..]);
@@ -227,41 +234,61 @@ fn pair_of(entry: &[Entry], partner: u32, home: u32) -> NeighborPair {
     }
 }
 
-/// Tests the group of chunks `chunks` against each home entry of `homes`
-/// (with the intrinsics of the AVX-512 or AVX2 build).
-#[inline(always)]
-fn test_group<const KERNEL: u8>(
-    probe: &Probe<KERNEL>,
-    chunks: [Chunk; 2],
-    homes: Range<u32>,
-    hits: &mut HitWriter,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if KERNEL == AVX512 {
-        // SAFETY: a `Probe<AVX512>` is made only by the search compiled for
-        // AVX-512, which runs after checking that the CPU has AVX-512F,
-        // BMI2 and POPCNT.
-        #[allow(unsafe_code)]
-        unsafe {
-            super::avx512::test_group(probe, chunks, homes, hits);
+/// The group test of one instruction level: tests the group of chunks
+/// `chunks` against each home entry of `homes` and appends the kept lanes.
+trait GroupTest: Copy {
+    fn test_group(probe: &Probe<Self>, chunks: [Chunk; 2], homes: Range<u32>, hits: &mut HitWriter);
+}
+
+impl GroupTest for Portable {
+    #[inline(always)]
+    fn test_group(
+        probe: &Probe<Self>,
+        chunks: [Chunk; 2],
+        homes: Range<u32>,
+        hits: &mut HitWriter,
+    ) {
+        let group = probe.group(chunks);
+        for home in homes {
+            let masks = probe.close_lanes(&group, home);
+            hits.push_lanes(&group, masks, home);
         }
-        return;
     }
-    #[cfg(target_arch = "x86_64")]
-    if KERNEL == AVX2 {
-        // SAFETY: a `Probe<AVX2>` is made only by the search compiled for
-        // AVX2, which runs after checking that the CPU has AVX2, FMA and
-        // POPCNT.
-        #[allow(unsafe_code)]
+}
+
+#[cfg(target_arch = "x86_64")]
+impl GroupTest for Avx512 {
+    #[inline(always)]
+    fn test_group(
+        probe: &Probe<Self>,
+        chunks: [Chunk; 2],
+        homes: Range<u32>,
+        hits: &mut HitWriter,
+    ) {
+        // SAFETY: the probe carries an `Avx512` token, made only where
+        // run-time detection found AVX-512F, BMI2 and POPCNT.
+        #[allow(unsafe_code, reason = "calling the AVX-512 group test")]
         unsafe {
-            super::avx2::test_group(probe, chunks, homes, hits);
+            super::avx512::test_group(probe.simd, probe, chunks, homes, hits);
         }
-        return;
     }
-    let group = probe.group(chunks);
-    for home in homes {
-        let masks = probe.close_lanes(&group, home);
-        hits.push_lanes(&group, masks, home);
+}
+
+#[cfg(target_arch = "x86_64")]
+impl GroupTest for Avx2 {
+    #[inline(always)]
+    fn test_group(
+        probe: &Probe<Self>,
+        chunks: [Chunk; 2],
+        homes: Range<u32>,
+        hits: &mut HitWriter,
+    ) {
+        // SAFETY: the probe carries an `Avx2` token, made only where
+        // run-time detection found AVX2, FMA and POPCNT.
+        #[allow(unsafe_code, reason = "calling the AVX2 group test")]
+        unsafe {
+            super::avx2::test_group(probe.simd, probe, chunks, homes, hits);
+        }
     }
 }
 
@@ -281,19 +308,19 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    use super::{cpu_has, Bins, Probe, SearchScratch, AVX2, AVX512, PORTABLE};
+    use isopack_simd::{Level, Portable, Simd};
+
+    use super::{Bins, Probe, SearchScratch};
     use crate::NeighborPair;
 
     /// The code paths of the search this CPU can run: the portable code,
     /// the AVX2 and the AVX-512 builds with their intrinsics, where
     /// available.
-    fn paths() -> Vec<&'static str> {
-        [("portable", PORTABLE), ("avx2", AVX2), ("avx512", AVX512)]
-            .into_iter()
-            .filter(|&(_, kernel)| cpu_has(kernel))
-            .map(|(path, _)| path)
-            .collect()
+    fn paths() -> Vec<Simd> {
+        Level::available().filter_map(Simd::at).collect()
     }
+
+    const PORTABLE: Simd = Simd::Portable(Portable);
 
     /// The pairs found by one code path, as sorted `(i, j, image)`.
     fn found(
@@ -301,7 +328,7 @@ mod tests {
         s: &[DVec3],
         lengths: DVec3,
         range: f64,
-        path: &str,
+        path: Simd,
     ) -> Vec<(u32, u32, [i8; 3])> {
         let mut found: Vec<_> = in_search_order(bins, s, lengths, range, path)
             .iter()
@@ -317,22 +344,10 @@ mod tests {
         s: &[DVec3],
         lengths: DVec3,
         range: f64,
-        path: &str,
+        path: Simd,
     ) -> Vec<NeighborPair> {
         let mut scratch = SearchScratch::default();
-        let probe = Probe::new(bins, lengths, range);
-        let (layers, hits) = (0..bins.z_layers(), &mut scratch.hits);
-        match path {
-            // SAFETY (both): `paths` lists a path only if the CPU has it.
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            "avx2" => unsafe { bins.search_avx2(layers, &probe, hits) },
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            "avx512" => unsafe { bins.search_avx512(layers, &probe, hits) },
-            _ => bins.search_layers(layers, &probe, hits),
-        }
-        bins.convert(&mut scratch, s, lengths, range);
+        bins.search(path, 0..bins.z_layers(), s, lengths, range, &mut scratch);
         scratch.pairs.retain(|p| p.i != p.j);
         scratch.pairs
     }
@@ -454,7 +469,7 @@ mod tests {
             let mut bins = Bins::default();
             bins.bin(lengths, range, &s).expect("in range");
             let expected = brute_force(&cell, &s, range);
-            let portable = in_search_order(&bins, &s, lengths, range, "portable");
+            let portable = in_search_order(&bins, &s, lengths, range, PORTABLE);
             for path in paths() {
                 proptest::prop_assert_eq!(found(&bins, &s, lengths, range, path), expected.clone(), "{}", path);
                 proptest::prop_assert_eq!(in_search_order(&bins, &s, lengths, range, path), portable.clone(), "{}", path);
@@ -492,7 +507,7 @@ mod tests {
         );
         let mut bins = Bins::default();
         bins.bin(lengths, range, &s).expect("in range");
-        let portable = in_search_order(&bins, &s, lengths, range, "portable");
+        let portable = in_search_order(&bins, &s, lengths, range, PORTABLE);
         for path in paths() {
             assert_eq!(found(&bins, &s, lengths, range, path), expected, "{path}");
             assert_eq!(
@@ -509,9 +524,9 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn vector_conversion_matches_the_scalar_one() {
-        if !cpu_has(AVX512) {
+        let Some(token) = isopack_simd::Avx512::try_new() else {
             return;
-        }
+        };
         let (lengths, range) = (DVec3::new(8.0, 6.6, 9.9), 1.1);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let s: Vec<DVec3> = (0..700)
@@ -523,7 +538,7 @@ mod tests {
         let mut bins = Bins::default();
         bins.bin(lengths, range, &s).expect("in range");
         let mut scratch = SearchScratch::default();
-        let probe = Probe::new(&bins, lengths, range);
+        let probe = Probe::new(&bins, lengths, range, Portable);
         bins.search_layers(0..bins.z_layers(), &probe, &mut scratch.hits);
         let hits = &scratch.hits;
         let (partner, home) = (&hits.partner[..hits.len], &hits.home[..hits.len]);
@@ -532,10 +547,17 @@ mod tests {
             .map(|(&p, &h)| super::pair_of(&bins.entry, p, h))
             .collect();
         let (mut vector, mut unsure) = (Vec::with_capacity(partner.len()), Vec::new());
-        // SAFETY: the CPU has AVX-512F, checked above.
-        #[allow(unsafe_code)]
+        // SAFETY: the token proves the CPU has AVX-512F.
+        #[allow(unsafe_code, reason = "calling the AVX-512 conversion")]
         let done = unsafe {
-            super::super::avx512::convert(&bins.entry, partner, home, &mut vector, &mut unsure)
+            super::super::avx512::convert(
+                token,
+                &bins.entry,
+                partner,
+                home,
+                &mut vector,
+                &mut unsure,
+            )
         };
         assert_eq!(done, partner.len() / 16 * 16);
         assert_eq!(vector, scalar[..done]);
@@ -557,7 +579,7 @@ mod tests {
             .collect();
         let mut bins = Bins::default();
         bins.bin(lengths, range, &s).expect("in range");
-        let portable = in_search_order(&bins, &s, lengths, range, "portable");
+        let portable = in_search_order(&bins, &s, lengths, range, PORTABLE);
         assert!(portable.len() > 500, "the test needs pairs");
         for path in paths() {
             assert_eq!(

@@ -1,9 +1,11 @@
 //! Bit-compatibility with engine revision 7: a list build on a seeded dense
 //! system must list exactly the pairs, images and order it listed before
-//! the SIMD tokens (the hash below was computed on main at d191ebf).
+//! the SIMD tokens (the hash below was computed on main at d191ebf), at
+//! every instruction level this CPU has, serial and parallel.
 
 use isopack_core::{Cell, DVec3};
 use isopack_neighbors::{NeighborPair, VerletList};
+use isopack_simd::{Level, Simd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -41,11 +43,19 @@ pub fn revision_7_system() -> (Cell, Vec<DVec3>) {
 }
 
 #[test]
-fn a_list_build_gives_the_bits_of_engine_revision_7() {
+fn a_list_build_gives_the_bits_of_engine_revision_7_at_every_level() {
     let (cell, s) = revision_7_system();
-    let mut list = VerletList::new(1.0, 0.1).expect("list");
-    list.build(&cell, &s).expect("build");
-    let hash = fingerprint(list.pairs());
-    println!("fingerprint {hash:#018x} of {} pairs", list.pairs().len());
-    assert_eq!(hash, 0xc7a8_96b2_d113_6eec);
+    let levels: Vec<Simd> = Level::available().filter_map(Simd::at).collect();
+    assert!(!levels.is_empty());
+    for simd in levels {
+        for parallel in [false, true] {
+            let mut list = VerletList::new(1.0, 0.1).expect("list");
+            list.set_simd(simd);
+            list.set_parallel(parallel);
+            list.build(&cell, &s).expect("build");
+            assert_eq!(list.simd(), simd);
+            let hash = fingerprint(list.pairs());
+            assert_eq!(hash, 0xc7a8_96b2_d113_6eec, "{simd}, parallel {parallel}");
+        }
+    }
 }
