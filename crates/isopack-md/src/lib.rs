@@ -56,7 +56,6 @@ mod contacts;
 mod engine;
 mod equilibrium;
 mod error;
-mod forces;
 mod params;
 mod stress;
 mod workload;

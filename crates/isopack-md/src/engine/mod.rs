@@ -13,9 +13,8 @@ use isopack_contact::HertzMindlin;
 use isopack_core::{Cell, Material, Packing, ParamError};
 use rayon::ThreadPool;
 
-use crate::contacts::ContactStore;
+use crate::contacts::{BeadView, ContactLoop};
 use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport};
-use crate::forces::{evaluate_contacts, Accumulator, BeadView};
 use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
@@ -58,6 +57,21 @@ impl Stall {
     }
 }
 
+/// The bead whose `speed` is largest, a NaN counting as the largest (the
+/// first such bead); 0 for no beads (an engine has at least two). When a
+/// kick finds a bead beyond its limit or not finite, this bead is one.
+fn fastest(v: &[DVec3], speed: impl Fn(DVec3) -> f64) -> usize {
+    let rank = |b: usize| {
+        let s = speed(v[b]);
+        if s.is_nan() {
+            f64::INFINITY
+        } else {
+            s
+        }
+    };
+    (1..v.len()).fold(0, |best, b| if rank(b) > rank(best) { b } else { best })
+}
+
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
 /// (2/5) m (a/2)² = m a²/10.
 const MOMENT_OF_INERTIA: f64 = 0.1;
@@ -83,10 +97,9 @@ pub struct Md {
     /// 0 for frozen beads, 1 for mobile ones (multiplies every kick).
     mobility: Vec<f64>,
     neighbors: VerletList,
-    store: ContactStore,
-    /// One accumulator per chunk; after each evaluation `acc[0]` holds the
-    /// total force (contacts + external) and torque on each bead.
-    acc: Vec<Accumulator>,
+    /// Contact slots and histories; after each evaluation the total force
+    /// (contacts + external) and torque on each bead.
+    contacts: ContactLoop,
     /// Diagonal of Σ F_ij ⊗ r_ij of the last evaluation (total forces).
     virial: DVec3,
     step: u64,
@@ -154,7 +167,7 @@ impl Md {
             law: HertzMindlin::new(&params.material),
             neighbors: VerletList::new(1.0, params.skin)
                 .map_err(|source| MdError::Neighbors { step: 0, source })?,
-            acc: vec![Accumulator::default(); params.threads],
+            contacts: ContactLoop::new(params.threads),
             pool: thread_pool(params.threads)?,
             simd,
             params,
@@ -167,7 +180,6 @@ impl Md {
             sdot,
             omega,
             mobility,
-            store: ContactStore::default(),
             virial: DVec3::ZERO,
             step: 0,
             time: 0.0,
@@ -175,7 +187,7 @@ impl Md {
             scratch_torque: vec![DVec3::ZERO; n],
             scratch_spin: vec![SpinFreedom::Free; n],
         };
-        md.store.stash_records(&contacts, 1.0);
+        md.contacts.stash_records(&contacts);
         md.relist()?;
         md.evaluate_forces(0.0)?;
         md.cell_accel = md.cell_acceleration(md.volume_stress_kinetic());
@@ -355,8 +367,8 @@ impl Md {
 
     /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
     /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
-    /// a displacement per step beyond half the skin, naming the first such
-    /// bead.
+    /// a displacement per step beyond half the skin, naming the fastest
+    /// bead (a non-finite one first).
     fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
         let l = self.cell.lengths();
         let limit = 0.5 * self.params.skin / self.dt;
@@ -365,24 +377,20 @@ impl Md {
             lengths: l,
             limit2: limit * limit,
         };
-        let acc = &self.acc[0];
+        let (force, torque) = (self.contacts.force(), self.contacts.torque());
         let (kinetic, within) =
-            kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, &acc.force);
+            kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, force);
         if !within {
-            let speeding = |v: &DVec3| {
-                let within = (*v * l).length_squared() <= kick.limit2;
-                !within
-            };
-            let b = self.sdot.iter().position(speeding).unwrap_or_default();
+            let b = fastest(&self.sdot, |v| (v * l).length_squared());
             return Err(self.speed_error(b, self.sdot[b] * l));
         }
         if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            if !kick_spins(self.simd, hi, &mut self.omega, &self.mobility, &acc.torque) {
-                let b = self.omega.iter().position(|w| !w.is_finite());
+            if !kick_spins(self.simd, hi, &mut self.omega, &self.mobility, torque) {
+                let b = fastest(&self.omega, DVec3::length_squared);
                 return Err(MdError::NonFinite {
                     step: self.step,
-                    bead: b.unwrap_or_default() as u32,
+                    bead: b as u32,
                 });
             }
         }
@@ -439,7 +447,7 @@ impl Md {
 
     /// Rebuilds the list, carrying the histories over.
     fn rebuild_neighbors(&mut self) -> Result<(), MdError> {
-        self.store.stash();
+        self.contacts.stash();
         self.relist()
     }
 
@@ -456,7 +464,7 @@ impl Md {
                 source,
             })?;
         let (pairs, rows) = (self.neighbors.pairs(), self.neighbors.row_offsets());
-        self.store.restore(pairs, rows, self.acc.len());
+        self.contacts.restore(pairs, rows);
         Ok(())
     }
 
@@ -471,31 +479,16 @@ impl Md {
             omega: &self.omega,
             dt,
         };
-        let (law, store, acc) = (&self.law, &mut self.store, &mut self.acc);
-        let simd = self.simd;
-        match &self.pool {
-            None => evaluate_contacts(simd, law, &view, store, acc),
-            Some(pool) => pool.install(|| evaluate_contacts(simd, law, &view, store, acc)),
+        let pool = self.pool.as_deref();
+        let totals = self.contacts.evaluate(self.simd, &self.law, &view, pool);
+        let force = self.contacts.force_mut();
+        for ExternalForce { bead, force: f } in &self.params.external_forces {
+            force[*bead as usize] += *f;
         }
-        let (first, rest) = self.acc.split_at_mut(1);
-        let total = &mut first[0];
-        for other in rest.iter() {
-            for (f, g) in total.force.iter_mut().zip(&other.force) {
-                *f += *g;
-            }
-            for (t, u) in total.torque.iter_mut().zip(&other.torque) {
-                *t += *u;
-            }
-            total.virial += other.virial;
-            total.deepest = total.deepest.max(other.deepest);
-        }
-        for ExternalForce { bead, force } in &self.params.external_forces {
-            total.force[*bead as usize] += *force;
-        }
-        self.virial = total.virial;
-        let overlap = total.deepest;
+        self.virial = totals.virial;
+        let overlap = totals.deepest;
         if overlap > self.params.max_overlap {
-            let (i, j) = self.store.deepest_pair();
+            let (i, j) = self.contacts.deepest_pair();
             return Err(MdError::Overlap {
                 step: self.step,
                 i,

@@ -6,7 +6,6 @@ use isopack_core::{Beads, Cell, ContactRecord, Packing};
 
 use super::{Md, MOMENT_OF_INERTIA};
 use crate::equilibrium::{EquilibriumState, Observation};
-use crate::forces::Accumulator;
 use crate::params::ExternalForce;
 use crate::stress::{contact_virial, kinetic_tensor};
 
@@ -16,7 +15,7 @@ impl Md {
     /// contacts sorted by (i, j) with their elastic N and tangential T.
     pub fn packing(&self) -> Packing {
         let lengths = self.cell.lengths();
-        let mut contacts: Vec<ContactRecord> = (self.store.touching())
+        let mut contacts: Vec<ContactRecord> = (self.contacts.touching())
             .map(|c| ContactRecord {
                 i: c.i,
                 j: c.j,
@@ -34,8 +33,8 @@ impl Md {
                 s: self.s.iter().map(|s| Cell::wrap(*s)).collect(),
                 vel: self.sdot.iter().map(|v| *v * lengths).collect(),
                 omega: self.omega.clone(),
-                force: self.acc[0].force.clone(),
-                torque: self.acc[0].torque.clone(),
+                force: self.contacts.force().to_vec(),
+                torque: self.contacts.torque().to_vec(),
             },
             contacts,
             material: self.params.material,
@@ -75,13 +74,13 @@ impl Md {
     /// part (velocities relative to the affine motion) plus contact part
     /// with the total (elastic + viscous) contact forces.
     pub fn stress(&self) -> DMat3 {
-        let virial = contact_virial(self.store.touching(), |c| c.total_normal);
+        let virial = contact_virial(self.contacts.touching(), |c| c.total_normal);
         virial / self.cell.volume() + self.kinetic_stress()
     }
 
     /// Elastic contact part of eq. 8 (Hertz N and elastic T only), in P.
     pub fn elastic_stress(&self) -> DMat3 {
-        let virial = contact_virial(self.store.touching(), |c| c.elastic_normal);
+        let virial = contact_virial(self.contacts.touching(), |c| c.elastic_normal);
         virial / self.cell.volume()
     }
 
@@ -122,7 +121,7 @@ impl Md {
     /// Elastic energy of the contacts, `Σ (2/15)Ẽ√a h^{5/2} + T²/(2K_T)`
     /// (eq. 24 and A1), in Pa³ (the PΩ term of eq. 24 is not included).
     pub fn elastic_energy(&self) -> f64 {
-        (self.store.touching())
+        (self.contacts.touching())
             .map(|c| (self.law).elastic_energy(c.history.overlap, c.history.tangential))
             .sum()
     }
@@ -149,8 +148,7 @@ impl Md {
             + self.n() * size_of::<DVec3>();
         vectors * size_of::<DVec3>()
             + self.mobility.capacity() * size_of::<f64>()
-            + self.store.heap_bytes()
-            + self.acc.iter().map(Accumulator::heap_bytes).sum::<usize>()
+            + self.contacts.heap_bytes()
             + list
     }
 
@@ -163,7 +161,7 @@ impl Md {
         for ExternalForce { bead, force } in &self.params.external_forces {
             self.scratch_force[*bead as usize] += *force;
         }
-        for c in self.store.touching() {
+        for c in self.contacts.touching() {
             let (h, n) = (&c.history, c.elastic_normal);
             let on_j = h.normal * n + h.tangential;
             let torque = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
@@ -187,7 +185,7 @@ impl Md {
 
     /// Number of touching pairs (positive deflection).
     pub fn contact_count(&self) -> usize {
-        self.store.touching().count()
+        self.contacts.touching().count()
     }
 }
 

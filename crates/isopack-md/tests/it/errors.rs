@@ -126,3 +126,43 @@ fn a_run_needs_a_time_limit_and_a_check_interval() {
     let err = md.run(&never, 1.0, &mut |_| {}).unwrap_err();
     assert!(err.to_string().contains("check_interval"), "{err}");
 }
+
+/// Issue 13: the kick's failure path named its bead with
+/// `position(..).unwrap_or_default()`, so a check that failed on one bead
+/// but whose search found none would have blamed bead 0. The bead is now
+/// the fastest one (a non-finite one first), which always exists and is
+/// one that failed: a bead other than 0 pushed beyond the skin by an
+/// enormous external force is the one named, and so is the faster of two
+/// speeding beads.
+#[test]
+fn issue_13_kick_errors_name_the_failing_bead_not_bead_0() {
+    let mut params = fixed(Friction::Coulomb(0.3));
+    params.external_forces = vec![ExternalForce {
+        bead: 1,
+        force: DVec3::new(1e300, 0.0, 0.0),
+    }];
+    let mut md = Md::new(two_beads(2.0, 6.0), params).unwrap();
+    match md.step().unwrap_err() {
+        MdError::TooFast { bead, .. } | MdError::NonFinite { bead, .. } => assert_eq!(bead, 1),
+        other => panic!("{other}"),
+    }
+    let cell = Cell::cubic(12.0).unwrap();
+    let s = (0..8)
+        .map(|k| DVec3::new(0.1 + 0.11 * f64::from(k), 0.5, 0.5))
+        .collect();
+    let mut beads = Beads::at_rest(s);
+    beads.vel[2] = DVec3::new(0.0, 5e2, 0.0);
+    beads.vel[6] = DVec3::new(0.0, 0.0, -1e3);
+    let packing = Packing {
+        cell,
+        diameter: 1.0,
+        beads,
+        contacts: Vec::new(),
+        material: glass(Friction::None, 0.98),
+    };
+    let mut md = Md::new(packing, fixed(Friction::None)).unwrap();
+    match md.step().unwrap_err() {
+        MdError::TooFast { step, bead, .. } => assert_eq!((step, bead), (0, 6)),
+        other => panic!("{other}"),
+    }
+}

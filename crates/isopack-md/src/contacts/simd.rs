@@ -13,12 +13,15 @@ use std::arch::x86_64::{
 
 use isopack_simd::Avx512;
 
-use super::{find_from, Batch, BeadView, Contacts, LANES};
+use isopack_contact::LANES;
+
+use super::forces::{find_from, Batch, BeadView};
+use super::slots::Contacts;
 
 /// Pairs per group: one 512-bit register of f64.
 const GROUP: usize = 8;
 
-/// [`super::Gathers::find`] eight candidates at a time, the rest one at a
+/// [`Gathers::find`](super::forces) eight candidates at a time, the rest one at a
 /// time. The same IEEE operations in the same order as [`find_from`], so
 /// the same bits. Calling it needs the [`Avx512`] token.
 #[target_feature(enable = "avx512f")]

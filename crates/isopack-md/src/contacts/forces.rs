@@ -13,10 +13,9 @@ use isopack_simd::Avx512;
 use isopack_simd::{Portable, Simd};
 use rayon::prelude::*;
 
-use crate::contacts::{load_lanes, ContactStore, Contacts, PairColumns};
-
 #[cfg(target_arch = "x86_64")]
-mod simd;
+use super::simd;
+use super::slots::{load_lanes, ContactStore, Contacts, PairColumns};
 
 /// Read-only bead and cell state seen by the contact loop.
 pub(crate) struct BeadView<'a> {
@@ -51,6 +50,19 @@ impl Accumulator {
     /// Heap memory held, in bytes.
     pub fn heap_bytes(&self) -> usize {
         (self.force.capacity() + self.torque.capacity()) * size_of::<DVec3>()
+    }
+
+    /// Adds the forces, torques and virial of `other`; keeps the deeper
+    /// deflection.
+    pub fn add(&mut self, other: &Accumulator) {
+        for (f, g) in self.force.iter_mut().zip(&other.force) {
+            *f += *g;
+        }
+        for (t, u) in self.torque.iter_mut().zip(&other.torque) {
+            *t += *u;
+        }
+        self.virial += other.virial;
+        self.deepest = self.deepest.max(other.deepest);
     }
 
     fn reset(&mut self, n: usize) {
@@ -287,7 +299,12 @@ fn touches(r: DVec3) -> bool {
 /// found before it; branch-free (whether a pair touches is a coin toss the
 /// branch predictor loses).
 #[inline(always)]
-fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new: usize) -> usize {
+pub(super) fn find_from(
+    view: &BeadView<'_>,
+    contacts: &mut Contacts,
+    first: usize,
+    mut new: usize,
+) -> usize {
     for c in first..contacts.candidates.len() {
         let r = separation(view, &contacts.candidates, c);
         contacts.new[new] = c as u32;
@@ -299,17 +316,17 @@ fn find_from(view: &BeadView<'_>, contacts: &mut Contacts, first: usize, mut new
 /// Up to [`LANES`] contacts on their way through the law, as structures of
 /// arrays.
 #[derive(Debug, Default)]
-struct Batch {
-    i: [u32; LANES],
-    j: [u32; LANES],
+pub(super) struct Batch {
+    pub(super) i: [u32; LANES],
+    pub(super) j: [u32; LANES],
     /// Image of j seen from i.
-    image: [[i8; LANES]; 3],
+    pub(super) image: [[i8; LANES]; 3],
     /// r_ij, in a.
-    r: [[f64; LANES]; 3],
+    pub(super) r: [[f64; LANES]; 3],
     /// L (ṡ_i − ṡ_j), in a/τ.
-    bead_velocity: [[f64; LANES]; 3],
+    pub(super) bead_velocity: [[f64; LANES]; 3],
     /// ω_i + ω_j, in 1/τ.
-    spin: [[f64; LANES]; 3],
+    pub(super) spin: [[f64; LANES]; 3],
     kinematics: KinematicsLanes<LANES>,
     force: ForceLanes<LANES>,
     /// Force exerted by i on j, in a²P.

@@ -17,7 +17,7 @@ use isopack_core::ContactRecord;
 use isopack_neighbors::NeighborPair;
 
 /// History of a pair that is not in contact.
-pub(crate) const NO_CONTACT: ContactHistory = ContactHistory {
+pub(super) const NO_CONTACT: ContactHistory = ContactHistory {
     tangential: DVec3::ZERO,
     normal: DVec3::X,
     overlap: 0.0,
@@ -28,15 +28,15 @@ type Column = Vec<f64>;
 
 /// Pairs of beads as columns: beads i < j and the image of j seen from i.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct PairColumns {
-    pub i: Vec<u32>,
-    pub j: Vec<u32>,
+pub(super) struct PairColumns {
+    pub(super) i: Vec<u32>,
+    pub(super) j: Vec<u32>,
     /// In cell lengths, per axis.
-    pub image: [Vec<i8>; 3],
+    pub(super) image: [Vec<i8>; 3],
 }
 
 impl PairColumns {
-    pub fn len(&self) -> usize {
+    pub(super) fn len(&self) -> usize {
         self.i.len()
     }
 
@@ -60,7 +60,7 @@ impl PairColumns {
         }
     }
 
-    pub fn image_of(&self, k: usize) -> [i8; 3] {
+    pub(super) fn image_of(&self, k: usize) -> [i8; 3] {
         [self.image[0][k], self.image[1][k], self.image[2][k]]
     }
 
@@ -76,24 +76,24 @@ const FAR: i8 = i8::MAX;
 
 /// The pairs of one chunk of the list and their contact slots.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Contacts {
+pub(super) struct Contacts {
     /// The listed pairs.
-    pub pairs: PairColumns,
+    pub(super) pairs: PairColumns,
     /// Slot of each listed pair; [`Self::unslotted`] for none.
-    pub slot: Vec<u32>,
+    pub(super) slot: Vec<u32>,
     /// The pairs without a slot at the list build, which the geometry pass
     /// watches for new contacts (one that gets a slot gets the image
     /// [`FAR`]), and their indices in `pairs`.
-    pub candidates: PairColumns,
+    pub(super) candidates: PairColumns,
     candidate_pair: Vec<u32>,
     /// Scratch of the geometry pass: the candidates found touching (room
     /// for every candidate, and one more).
-    pub new: Vec<u32>,
+    pub(super) new: Vec<u32>,
     /// The pairs of the slots.
-    pub slots: PairColumns,
+    pub(super) slots: PairColumns,
     /// Histories, slot s in lane s % LANES of block s / LANES (the lanes
     /// past the last slot are scratch).
-    pub history: Vec<HistoryLanes<LANES>>,
+    pub(super) history: Vec<HistoryLanes<LANES>>,
     /// Elastic (Hertz) normal force N, in a²P.
     elastic_normal: Column,
     /// Total normal force (elastic + viscous, clamped ≥ 0), in a²P.
@@ -112,17 +112,17 @@ pub(crate) struct Contact {
 
 impl Contacts {
     /// Listed pairs in the chunk.
-    pub fn pairs(&self) -> usize {
+    pub(super) fn pairs(&self) -> usize {
         self.slot.len()
     }
 
     /// Slots in use.
-    pub fn len(&self) -> usize {
+    pub(super) fn len(&self) -> usize {
         self.slots.len()
     }
 
     /// The slot index meaning "none".
-    pub fn unslotted(&self) -> u32 {
+    pub(super) fn unslotted(&self) -> u32 {
         u32::MAX
     }
 
@@ -191,7 +191,7 @@ impl Contacts {
 
     /// Gives candidate `c`, found touching, a slot with a fresh history,
     /// and takes it off the watch.
-    pub fn open_candidate(&mut self, c: usize) {
+    pub(super) fn open_candidate(&mut self, c: usize) {
         let k = self.candidate_pair[c] as usize;
         // A NaN position makes a watched-off candidate "touch" again; the
         // next kick reports the NaN.
@@ -209,7 +209,7 @@ impl Contacts {
 
     /// The pairs whose last evaluation found them touching, in list order
     /// (a NaN deflection, from a NaN position, is not touching).
-    pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
+    pub(super) fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
         (self.slot.iter())
             .filter(|&&s| s != self.unslotted() && self.history(s as usize).overlap > 0.0)
             .map(|&s| {
@@ -227,7 +227,7 @@ impl Contacts {
     /// Stores the first `len` lanes of a batch's normal forces at slots
     /// `start ..`.
     #[inline(always)]
-    pub fn store_forces(&mut self, start: usize, len: usize, force: &ForceLanes<LANES>) {
+    pub(super) fn store_forces(&mut self, start: usize, len: usize, force: &ForceLanes<LANES>) {
         store_lanes(&mut self.elastic_normal, start, &force.elastic_normal, len);
         store_lanes(&mut self.total_normal, start, &force.normal, len);
     }
@@ -235,7 +235,7 @@ impl Contacts {
 
 /// Loads `LANES` values of `column` from `start`, `pad` past its end.
 #[inline(always)]
-pub(crate) fn load_lanes<T: Copy>(column: &[T], start: usize, pad: T) -> [T; LANES] {
+pub(super) fn load_lanes<T: Copy>(column: &[T], start: usize, pad: T) -> [T; LANES] {
     match column.get(start..start + LANES) {
         Some(full) => full.try_into().expect("LANES long"),
         None => {
@@ -260,26 +260,26 @@ fn store_lanes(column: &mut [f64], start: usize, lanes: &[f64; LANES], len: usiz
 /// Contact data of the whole list: one [`Contacts`] per chunk of the contact
 /// loop (consecutive runs of pairs), and the scratch of a rebuild.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct ContactStore {
-    pub chunks: Vec<Contacts>,
+pub(super) struct ContactStore {
+    pub(super) chunks: Vec<Contacts>,
     /// Histories of touching pairs, kept across a rebuild.
     carry: Vec<(u32, u32, ContactHistory)>,
 }
 
 impl ContactStore {
     /// Heap memory held, in bytes.
-    pub fn heap_bytes(&self) -> usize {
+    pub(super) fn heap_bytes(&self) -> usize {
         self.chunks.iter().map(Contacts::heap_bytes).sum::<usize>()
             + self.carry.capacity() * size_of::<(u32, u32, ContactHistory)>()
     }
 
     /// The touching contacts, in list order.
-    pub fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
+    pub(super) fn touching(&self) -> impl Iterator<Item = Contact> + '_ {
         self.chunks.iter().flat_map(Contacts::touching)
     }
 
     /// The beads of the deepest contact (for the error that reports it).
-    pub fn deepest_pair(&self) -> (u32, u32) {
+    pub(super) fn deepest_pair(&self) -> (u32, u32) {
         let mut deepest = (0, 0, f64::NEG_INFINITY);
         for chunk in &self.chunks {
             for s in 0..chunk.len() {
@@ -293,7 +293,7 @@ impl ContactStore {
     }
 
     /// Keeps the histories of the touching pairs before the list is rebuilt.
-    pub fn stash(&mut self) {
+    pub(super) fn stash(&mut self) {
         self.carry.clear();
         for c in self.chunks.iter().flat_map(Contacts::touching) {
             self.carry.push((c.i, c.j, c.history));
@@ -302,7 +302,7 @@ impl ContactStore {
 
     /// Keeps the histories given by contact records (a packing being
     /// resumed), in any order.
-    pub fn stash_records(&mut self, records: &[ContactRecord], diameter: f64) {
+    pub(super) fn stash_records(&mut self, records: &[ContactRecord], diameter: f64) {
         self.carry.clear();
         for r in records {
             let overlap = r.overlap(diameter);
@@ -323,7 +323,7 @@ impl ContactStore {
     /// pairs (the neighbours of one bead within the list's range): time
     /// linear in the number of contacts. Stashed pairs absent from the new
     /// list are dropped.
-    pub fn restore(&mut self, pairs: &[NeighborPair], rows: &[u32], chunks: usize) {
+    pub(super) fn restore(&mut self, pairs: &[NeighborPair], rows: &[u32], chunks: usize) {
         let chunk_len = pairs.len().div_ceil(chunks).max(1);
         self.chunks.resize_with(chunks, Contacts::default);
         for (c, contacts) in self.chunks.iter_mut().enumerate() {
