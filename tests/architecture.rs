@@ -55,7 +55,13 @@ fn allowed(krate: &str) -> &'static [&'static str] {
             "isopack-simd",
         ],
         "isopack-rigidity" => &["isopack-core", "isopack-contact"],
-        "isopack-prep" => &["isopack-core", "isopack-ed", "isopack-md", "isopack-io"],
+        "isopack-prep" => &[
+            "isopack-core",
+            "isopack-ed",
+            "isopack-md",
+            "isopack-neighbors",
+            "isopack-io",
+        ],
         other => panic!("crate {other} is not in the architecture's DAG: add it to docs/ARCHITECTURE.md and here"),
     }
 }

@@ -1,7 +1,9 @@
-//! Equilibrium criteria of Sec. III B 2 (and IV B for moments), the periodic
-//! observations of a run and its final report.
+//! Equilibrium criteria of Sec. III B 2 (and IV B for moments), the policy
+//! of a run towards them (validation of the criteria, the stall quench),
+//! the periodic observations of a run and its final report.
 
 use glam::DVec3;
+use isopack_core::ParamError;
 use serde::{Deserialize, Serialize};
 
 /// When a run counts as equilibrated (Sec. III B 2, IV B). All values in
@@ -55,6 +57,29 @@ impl Equilibrium {
             check_interval: 0.5,
             stall_window: 25.0,
         }
+    }
+
+    /// Checks the criteria and a run's `max_time` (in τ): a positive check
+    /// interval and stall window (infinity never quenches), and
+    /// `max_time ≥ 0` (infinity runs until equilibrium).
+    pub fn validate(&self, max_time: f64) -> Result<(), ParamError> {
+        ParamError::positive("check_interval", self.check_interval)?;
+        let positive = self.stall_window > 0.0;
+        if !positive {
+            return Err(ParamError {
+                field: "stall_window",
+                value: self.stall_window,
+                reason: "must be > 0 (infinity never quenches)",
+            });
+        }
+        if max_time.is_nan() || max_time < 0.0 {
+            return Err(ParamError {
+                field: "max_time",
+                value: max_time,
+                reason: "must be >= 0 (infinity runs until equilibrium)",
+            });
+        }
+        Ok(())
     }
 
     /// True when `state` satisfies every criterion.
@@ -133,4 +158,100 @@ pub struct RunReport {
     /// [`Equilibrium::stall_window`]).
     #[serde(default)]
     pub quenches: u32,
+}
+
+/// Watches a run for kinetic energy that the dynamics no longer removes
+/// ([`Equilibrium::stall_window`]).
+#[derive(Debug, Default)]
+pub(crate) struct Stall {
+    /// Time and kinetic energy per bead when the current window opened.
+    since: Option<(f64, f64)>,
+    pub quenches: u32,
+}
+
+impl Stall {
+    /// Whether to quench now: the window is over, the kinetic energy has
+    /// not halved in it, and the forces are balanced at this check (they
+    /// need not have been all along: the undamped motion itself can stir
+    /// them). A window whose energy halved, or a quench, opens a new one.
+    pub fn is_stalled(&mut self, criteria: &Equilibrium, obs: &Observation) -> bool {
+        let energy = obs.state.kinetic_energy_per_bead;
+        let (t0, e0) = *self.since.get_or_insert((obs.time, energy));
+        if obs.time - t0 < criteria.stall_window {
+            return false;
+        }
+        let halved = energy <= 0.5 * e0;
+        if halved {
+            self.since = Some((obs.time, energy));
+            return false;
+        }
+        if !criteria.is_balanced(&obs.state) {
+            return false;
+        }
+        self.since = Some((obs.time, 0.0));
+        self.quenches += 1;
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(time: f64, max_force: f64, energy: f64) -> Observation {
+        Observation {
+            step: 0,
+            time,
+            solid_fraction: 0.6,
+            lengths: DVec3::ONE,
+            pressure_elastic: 1.0,
+            pressure_kinetic: 0.0,
+            contacts: 0,
+            inertia_number: 0.0,
+            state: EquilibriumState {
+                max_force,
+                max_moment: 0.0,
+                stress_error: 0.0,
+                kinetic_energy_per_bead: energy,
+            },
+        }
+    }
+
+    /// A kinetic energy that stays put is quenched at the first balanced
+    /// check after the window, even if some checks in between were not
+    /// balanced; one that halves within each window never is.
+    #[test]
+    fn only_a_stalled_energy_is_quenched() {
+        let criteria = Equilibrium {
+            stall_window: 10.0,
+            ..Equilibrium::paper()
+        };
+        let mut stall = Stall::default();
+        let quenched: Vec<f64> = (0..40)
+            .map(f64::from)
+            .filter(|&t| {
+                let force = if (t as u32).is_multiple_of(3) {
+                    1e-3
+                } else {
+                    1e-5
+                };
+                stall.is_stalled(&criteria, &check(t, force, 2e-7))
+            })
+            .collect();
+        // Checks at multiples of 3 are unbalanced. The window from 0 ends
+        // at 10 (balanced); after a quench, any energy counts as stalled:
+        // the next windows end at 20 (balanced) and at 30 (unbalanced, so
+        // the quench waits for 31).
+        assert_eq!(quenched, [10.0, 20.0, 31.0]);
+        assert_eq!(stall.quenches, 3);
+        let mut decaying = Stall::default();
+        for k in 0..100 {
+            let t = f64::from(k);
+            let energy = 1e-6 * (-t / 5.0).exp();
+            assert!(
+                !decaying.is_stalled(&criteria, &check(t, 1e-5, energy)),
+                "t = {t}"
+            );
+        }
+    }
 }

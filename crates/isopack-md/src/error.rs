@@ -1,3 +1,5 @@
+//! Errors of the MD engine, each naming the field, bead, pair or step.
+
 use glam::DVec3;
 use isopack_core::ParamError;
 use thiserror::Error;

@@ -35,19 +35,29 @@
 //! history); histories sit in blocks of 16 slots that
 //! `HertzMindlin::update_lanes` updates in place. Each step, a geometry pass
 //! watches the pairs without a slot for new contacts, and the slots go
-//! through the law 16 at a time. On processors with AVX-512F (detected at
-//! run time) the loop and the kicks are recompiled with AVX-512, and the
-//! loads through bead indices are explicit gathers; the portable and the
-//! AVX-512 builds give the same bits (tests check it). This is the crate's
-//! only `unsafe`.
+//! through the law 16 at a time. At the AVX-512 level the loop and the
+//! kicks are recompiled with AVX-512, and the loads through bead indices
+//! are explicit gathers; the portable and the AVX-512 builds give the same
+//! bits (tests check it). This is the crate's only `unsafe`: every call of
+//! an AVX-512 build takes an `isopack_simd::Avx512` token, which exists
+//! only where run-time detection found the instructions.
 //!
 //! Histories are carried over list rebuilds in linear time (each contact
 //! (i, j) looked up in row i of the new list); a history is forgotten when its pair separates, or
 //! leaves the list. Frozen beads keep their fractional coordinates;
 //! constant external forces can act on chosen beads (treatment II of
-//! rattlers, Sec. III E 1). [`in_spatial_order`] relabels a packing's beads
-//! so that neighbours have near indices, which the contact loop's memory
-//! accesses reward (about 5 %).
+//! rattlers, Sec. III E 1). Beads relabelled in spatial order
+//! (`isopack_neighbors::in_spatial_order`) make the contact loop's memory
+//! accesses faster (about 5 %).
+//!
+//! The kernels run at an instruction level given by an `isopack_simd`
+//! token ([`Md::set_simd`]; by default the level `ISOPACK_SIMD` forces or
+//! the best detected): the AVX-512 level runs the builds above, the AVX2
+//! and portable levels the portable build; every level gives the same bits.
+//!
+//! Seeded packings for tests and benchmarks (`random_loose_packing`,
+//! `compressed_random_packing`, `dense_frictional_workload`) are behind
+//! the `workloads` feature, with the `rand` dependency they need.
 //!
 //! What it does not: no contact law (isopack-contact), no neighbour search
 //! (isopack-neighbors), no rattler analysis, no file access, no printing.
@@ -58,6 +68,7 @@ mod equilibrium;
 mod error;
 mod params;
 mod stress;
+#[cfg(feature = "workloads")]
 mod workload;
 
 pub use engine::Md;
@@ -67,6 +78,5 @@ pub use params::{
     CellControl, ExternalForce, MdParams, StressControl, TimeStep, DEFAULT_TIME_STEP_FRACTION,
     STIFF_CONTACT_FORCE_RATIO,
 };
-pub use workload::{
-    compressed_random_packing, dense_frictional_workload, in_spatial_order, random_loose_packing,
-};
+#[cfg(feature = "workloads")]
+pub use workload::{compressed_random_packing, dense_frictional_workload, random_loose_packing};

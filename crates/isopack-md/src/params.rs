@@ -1,3 +1,6 @@
+//! Parameters of an MD run: material, cell control (stress or fixed), time
+//! step rule, skin, frozen beads, external forces, threads.
+
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
 use isopack_core::{Material, ParamError};

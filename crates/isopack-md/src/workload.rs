@@ -1,8 +1,10 @@
-//! Reproducible packings for tests, examples and benchmarks.
+//! Reproducible packings for tests and benchmarks (the `workloads`
+//! feature): random loose starts, compressed dense packings, the benchmark
+//! workload. Not part of the production API.
 
 use glam::DVec3;
-use isopack_core::{Beads, Cell, ContactRecord, Friction, Material, Packing};
-use isopack_neighbors::{invert_permutation, permute, spatial_order};
+use isopack_core::{Beads, Cell, Friction, Material, Packing};
+use isopack_neighbors::in_spatial_order;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -36,46 +38,6 @@ pub fn random_loose_packing(
         contacts: Vec::new(),
         material,
     }))
-}
-
-/// `packing` with its beads relabelled in spatial order
-/// ([`spatial_order`]): beads near in space get near indices, which keeps
-/// the contact loop's loads through bead indices in cache (about 5 % less
-/// time per step at n = 4000; LAMMPS sorts atoms for the same reason). The
-/// physics does not depend on labels; the round-off does. Contacts are
-/// relabelled (with i < j: branch and T change sign where a pair's order
-/// swaps) and sorted by (i, j).
-pub fn in_spatial_order(packing: Packing) -> Packing {
-    let perm = spatial_order(&packing.cell, &packing.beads.s);
-    let rank = invert_permutation(&perm).expect("spatial_order returns a permutation");
-    let reorder = |v: &[DVec3]| permute(&perm, v).expect("a permutation of the beads");
-    let b = &packing.beads;
-    let beads = Beads {
-        s: reorder(&b.s),
-        vel: reorder(&b.vel),
-        omega: reorder(&b.omega),
-        force: reorder(&b.force),
-        torque: reorder(&b.torque),
-    };
-    let mut contacts: Vec<ContactRecord> = (packing.contacts.iter())
-        .map(|c| {
-            let (i, j) = (rank[c.i as usize], rank[c.j as usize]);
-            let flip = if i < j { 1.0 } else { -1.0 };
-            ContactRecord {
-                i: i.min(j),
-                j: i.max(j),
-                branch: flip * c.branch,
-                normal_force: c.normal_force,
-                tangential: flip * c.tangential,
-            }
-        })
-        .collect();
-    contacts.sort_by_key(|c| (c.i, c.j));
-    Packing {
-        beads,
-        contacts,
-        ..packing
-    }
 }
 
 /// A dense packing: [`random_loose_packing`] at Φ = 0.3, compressed with the

@@ -10,7 +10,8 @@
 //! whether the list is still provably complete after bead moves *and* box
 //! deformation ([`VerletList::is_valid`], proof in the [`VerletList`] doc);
 //! and proposes a spatial (Morton) ordering of beads for cache locality
-//! ([`spatial_order`], [`permute`], [`invert_permutation`]). The pair search
+//! ([`spatial_order`], [`permute`], [`invert_permutation`]; a whole
+//! `Packing`, contacts included, by [`in_spatial_order`]). The pair search
 //! can run on the rayon pool ([`VerletList::set_parallel`]), and runs
 //! compiled for AVX-512 or AVX2 (its group test written with intrinsics,
 //! and with AVX-512 the conversion of hits to pairs too) on x86-64 CPUs
@@ -37,6 +38,6 @@ mod pair;
 mod verlet;
 
 pub use error::NeighborError;
-pub use order::{invert_permutation, permute, spatial_order};
+pub use order::{in_spatial_order, invert_permutation, permute, spatial_order};
 pub use pair::NeighborPair;
 pub use verlet::VerletList;

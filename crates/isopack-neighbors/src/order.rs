@@ -1,8 +1,8 @@
-//! Spatial (Morton) ordering of beads for cache locality, and the
-//! permutation helpers that apply and invert it.
+//! Spatial (Morton) ordering of beads for cache locality, the permutation
+//! helpers that apply and invert it, and a packing relabelled by it.
 
 use glam::DVec3;
-use isopack_core::Cell;
+use isopack_core::{Beads, Cell, ContactRecord, Packing};
 
 /// Bits per axis of the Morton code (3 × 21 = 63 bits).
 const MORTON_BITS: u32 = 21;
@@ -35,6 +35,46 @@ pub fn spatial_order(cell: &Cell, s: &[DVec3]) -> Vec<u32> {
         .collect();
     keyed.sort_unstable();
     keyed.into_iter().map(|(_, k)| k).collect()
+}
+
+/// `packing` with its beads relabelled in spatial order
+/// ([`spatial_order`]): beads near in space get near indices, which keeps
+/// the contact loop's loads through bead indices in cache (about 5 % less
+/// time per step at n = 4000; LAMMPS sorts atoms for the same reason). The
+/// physics does not depend on labels; the round-off does. Contacts are
+/// relabelled (with i < j: branch and T change sign where a pair's order
+/// swaps) and sorted by (i, j).
+pub fn in_spatial_order(packing: Packing) -> Packing {
+    let perm = spatial_order(&packing.cell, &packing.beads.s);
+    let rank = invert_permutation(&perm).expect("spatial_order returns a permutation");
+    let reorder = |v: &[DVec3]| permute(&perm, v).expect("a permutation of the beads");
+    let b = &packing.beads;
+    let beads = Beads {
+        s: reorder(&b.s),
+        vel: reorder(&b.vel),
+        omega: reorder(&b.omega),
+        force: reorder(&b.force),
+        torque: reorder(&b.torque),
+    };
+    let mut contacts: Vec<ContactRecord> = (packing.contacts.iter())
+        .map(|c| {
+            let (i, j) = (rank[c.i as usize], rank[c.j as usize]);
+            let flip = if i < j { 1.0 } else { -1.0 };
+            ContactRecord {
+                i: i.min(j),
+                j: i.max(j),
+                branch: flip * c.branch,
+                normal_force: c.normal_force,
+                tangential: flip * c.tangential,
+            }
+        })
+        .collect();
+    contacts.sort_by_key(|c| (c.i, c.j));
+    Packing {
+        beads,
+        contacts,
+        ..packing
+    }
 }
 
 /// Interleaves the low 21 bits of x, y, z (x lowest).

@@ -3,10 +3,8 @@ use std::path::{Path, PathBuf};
 use isopack_core::{fcc_edge_cells, Beads, Material, Packing, ParamError};
 use isopack_ed::{HardSpheres, MeltParams, Thermal};
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
-use isopack_md::{
-    in_spatial_order, CellControl, Equilibrium, Md, MdParams, Observation, RunOutcome,
-    StressControl,
-};
+use isopack_md::{CellControl, Equilibrium, Md, MdParams, Observation, RunOutcome, StressControl};
+use isopack_neighbors::in_spatial_order;
 use serde::{Deserialize, Serialize};
 
 use crate::{step_key, PrepError, Procedure, Step};

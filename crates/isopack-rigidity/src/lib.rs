@@ -21,7 +21,7 @@
 //!   [`RigidityReport::mechanisms`], [`Indeterminacy`]; dense SVD
 //!   references for small systems: [`dense_rank`], [`floppy_modes`];
 //! - a seeded synthetic backbone of any size for benchmarks:
-//!   [`diluted_fcc`].
+//!   `diluted_fcc`, behind the `workloads` feature (not production API).
 //!
 //! Conventions: n_ij points from i to the nearest image of j; δu is the
 //! displacement of i's contact point relative to j's, in global xyz
@@ -42,6 +42,7 @@ mod equilibrium;
 mod error;
 mod impede;
 mod network;
+#[cfg(feature = "workloads")]
 mod workload;
 
 pub use assemble::{
@@ -55,4 +56,5 @@ pub use equilibrium::{equilibrium_residual, EquilibriumResidual};
 pub use error::RigidityError;
 pub use impede::CheckParams;
 pub use network::{BeadRole, CellDofs, ContactModel, Dof, Network, Selection};
+#[cfg(feature = "workloads")]
 pub use workload::{diluted_fcc, DilutedFcc};

@@ -2,19 +2,17 @@
 
 mod kick;
 mod observables;
-
-use observables::SpinFreedom;
 mod setup;
 
 use std::sync::Arc;
 
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
-use isopack_core::{Cell, Material, Packing, ParamError};
+use isopack_core::{Cell, Material, Packing};
 use rayon::ThreadPool;
 
 use crate::contacts::{BeadView, ContactLoop};
-use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport};
+use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport, Stall};
 use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
@@ -22,40 +20,6 @@ use isopack_neighbors::VerletList;
 use isopack_simd::Simd;
 use kick::{kick_spins, kick_velocities, VelocityKick};
 use setup::{bead_index, check_packing, mobility, thread_pool};
-
-/// Watches a run for kinetic energy that the dynamics no longer removes
-/// ([`Equilibrium::stall_window`]).
-#[derive(Debug, Default)]
-struct Stall {
-    /// Time and kinetic energy per bead when the current window opened.
-    since: Option<(f64, f64)>,
-    quenches: u32,
-}
-
-impl Stall {
-    /// Whether to quench now: the window is over, the kinetic energy has
-    /// not halved in it, and the forces are balanced at this check (they
-    /// need not have been all along: the undamped motion itself can stir
-    /// them). A window whose energy halved, or a quench, opens a new one.
-    fn is_stalled(&mut self, criteria: &Equilibrium, obs: &Observation) -> bool {
-        let energy = obs.state.kinetic_energy_per_bead;
-        let (t0, e0) = *self.since.get_or_insert((obs.time, energy));
-        if obs.time - t0 < criteria.stall_window {
-            return false;
-        }
-        let halved = energy <= 0.5 * e0;
-        if halved {
-            self.since = Some((obs.time, energy));
-            return false;
-        }
-        if !criteria.is_balanced(&obs.state) {
-            return false;
-        }
-        self.since = Some((obs.time, 0.0));
-        self.quenches += 1;
-        true
-    }
-}
 
 /// The bead whose `speed` is largest, a NaN counting as the largest (the
 /// first such bead); 0 for no beads (an engine has at least two). When a
@@ -108,12 +72,6 @@ pub struct Md {
     pool: Option<Arc<ThreadPool>>,
     /// Instruction level of the contact loop, the kicks and the list.
     simd: Simd,
-    /// Diagnostics scratch: elastic net force and moment per bead.
-    scratch_force: Vec<DVec3>,
-    scratch_torque: Vec<DVec3>,
-    /// Diagnostics scratch: which part of each bead's spin its contacts
-    /// resist.
-    scratch_spin: Vec<SpinFreedom>,
 }
 
 impl Md {
@@ -183,9 +141,6 @@ impl Md {
             virial: DVec3::ZERO,
             step: 0,
             time: 0.0,
-            scratch_force: vec![DVec3::ZERO; n],
-            scratch_torque: vec![DVec3::ZERO; n],
-            scratch_spin: vec![SpinFreedom::Free; n],
         };
         md.contacts.stash_records(&contacts);
         md.relist()?;
@@ -221,24 +176,7 @@ impl Md {
         max_time: f64,
         observer: &mut dyn FnMut(&Observation),
     ) -> Result<RunReport, MdError> {
-        ParamError::positive("check_interval", criteria.check_interval)?;
-        let positive = criteria.stall_window > 0.0;
-        if !positive {
-            return Err(ParamError {
-                field: "stall_window",
-                value: criteria.stall_window,
-                reason: "must be > 0 (infinity never quenches)",
-            }
-            .into());
-        }
-        if max_time.is_nan() || max_time < 0.0 {
-            return Err(ParamError {
-                field: "max_time",
-                value: max_time,
-                reason: "must be >= 0 (infinity runs until equilibrium)",
-            }
-            .into());
-        }
+        criteria.validate(max_time)?;
         let start = (self.step, self.time);
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
         let mut stall = Stall::default();
@@ -511,68 +449,5 @@ impl Md {
         self.dynamics.map_or(DVec3::ZERO, |d| {
             d.acceleration(self.cell.lengths(), kinetic + self.virial)
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::EquilibriumState;
-
-    fn check(time: f64, max_force: f64, energy: f64) -> Observation {
-        Observation {
-            step: 0,
-            time,
-            solid_fraction: 0.6,
-            lengths: DVec3::ONE,
-            pressure_elastic: 1.0,
-            pressure_kinetic: 0.0,
-            contacts: 0,
-            inertia_number: 0.0,
-            state: EquilibriumState {
-                max_force,
-                max_moment: 0.0,
-                stress_error: 0.0,
-                kinetic_energy_per_bead: energy,
-            },
-        }
-    }
-
-    /// A kinetic energy that stays put is quenched at the first balanced
-    /// check after the window, even if some checks in between were not
-    /// balanced; one that halves within each window never is.
-    #[test]
-    fn only_a_stalled_energy_is_quenched() {
-        let criteria = Equilibrium {
-            stall_window: 10.0,
-            ..Equilibrium::paper()
-        };
-        let mut stall = Stall::default();
-        let quenched: Vec<f64> = (0..40)
-            .map(f64::from)
-            .filter(|&t| {
-                let force = if (t as u32).is_multiple_of(3) {
-                    1e-3
-                } else {
-                    1e-5
-                };
-                stall.is_stalled(&criteria, &check(t, force, 2e-7))
-            })
-            .collect();
-        // Checks at multiples of 3 are unbalanced. The window from 0 ends
-        // at 10 (balanced); after a quench, any energy counts as stalled:
-        // the next windows end at 20 (balanced) and at 30 (unbalanced, so
-        // the quench waits for 31).
-        assert_eq!(quenched, [10.0, 20.0, 31.0]);
-        assert_eq!(stall.quenches, 3);
-        let mut decaying = Stall::default();
-        for k in 0..100 {
-            let t = f64::from(k);
-            let energy = 1e-6 * (-t / 5.0).exp();
-            assert!(
-                !decaying.is_stalled(&criteria, &check(t, 1e-5, energy)),
-                "t = {t}"
-            );
-        }
     }
 }

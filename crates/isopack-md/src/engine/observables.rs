@@ -41,17 +41,19 @@ impl Md {
         }
     }
 
-    /// The current observation (criteria values, Φ, pressures, contacts, I).
-    pub fn observe(&mut self) -> Observation {
+    /// The current observation (criteria values, Φ, pressures, contacts,
+    /// I). Allocates its per-bead scratch (an observation is taken once per
+    /// check, not per step).
+    pub fn observe(&self) -> Observation {
         let elastic = self.elastic_stress();
         let kinetic = self.kinetic_stress();
         let stress_error = self.dynamics.map_or(0.0, |d| {
             let diag = DVec3::new(elastic.x_axis.x, elastic.y_axis.y, elastic.z_axis.z);
             ((diag - d.stresses).abs() / d.stresses).max_element()
         });
-        let (max_force, max_moment) = self.unbalanced_loads();
+        let loads = self.unbalanced_loads();
         let tau = 1.0 / self.params.cell.reference_pressure().sqrt();
-        let kinetic_energy = self.equilibrium_kinetic_energy();
+        let kinetic_energy = self.equilibrium_kinetic_energy(&loads.spin);
         Observation {
             step: self.step,
             time: self.time,
@@ -62,8 +64,8 @@ impl Md {
             contacts: self.contact_count(),
             inertia_number: (self.cell_rate / self.cell.lengths()).abs().max_element() * tau,
             state: EquilibriumState {
-                max_force,
-                max_moment,
+                max_force: loads.max_force,
+                max_moment: loads.max_moment,
                 stress_error,
                 kinetic_energy_per_bead: kinetic_energy / self.n() as f64,
             },
@@ -107,12 +109,12 @@ impl Md {
     /// parallel (one contact, or two opposite) the spin about that line,
     /// persist forever and act on nothing. They are left out; otherwise the
     /// paper's 1e-8 criterion could never be met by a frictional packing
-    /// whose rattlers keep such a spin from the compression. Uses the spin
-    /// freedoms of the last `unbalanced_loads` call.
-    fn equilibrium_kinetic_energy(&self) -> f64 {
+    /// whose rattlers keep such a spin from the compression. `spin`: each
+    /// bead's [`SpinFreedom`].
+    fn equilibrium_kinetic_energy(&self, spin: &[SpinFreedom]) -> f64 {
         let l = self.cell.lengths();
         let translation: f64 = self.sdot.iter().map(|v| (*v * l).length_squared()).sum();
-        let rotation: f64 = (self.omega.iter().zip(&self.scratch_spin))
+        let rotation: f64 = (self.omega.iter().zip(spin))
             .map(|(w, freedom)| freedom.held_spin_squared(*w))
             .sum();
         0.5 * translation + 0.5 * MOMENT_OF_INERTIA * rotation
@@ -136,11 +138,7 @@ impl Md {
     /// arrays, scratch buffers, and the neighbour list's pairs, rows and
     /// reference positions (its binning grid, O(n) words, is not counted).
     pub fn heap_bytes(&self) -> usize {
-        let vectors = self.s.capacity()
-            + self.sdot.capacity()
-            + self.omega.capacity()
-            + self.scratch_force.capacity()
-            + self.scratch_torque.capacity();
+        let vectors = self.s.capacity() + self.sdot.capacity() + self.omega.capacity();
         // The list keeps its pairs twice (search order and CSR order) and
         // the positions of its last build.
         let list = 2 * size_of_val(self.neighbors.pairs())
@@ -153,40 +151,51 @@ impl Md {
     }
 
     /// Largest net elastic force (with external forces) and moment on a
-    /// mobile bead.
-    fn unbalanced_loads(&mut self) -> (f64, f64) {
-        self.scratch_force.fill(DVec3::ZERO);
-        self.scratch_torque.fill(DVec3::ZERO);
-        self.scratch_spin.fill(SpinFreedom::Free);
-        for ExternalForce { bead, force } in &self.params.external_forces {
-            self.scratch_force[*bead as usize] += *force;
+    /// mobile bead, and which part of each bead's spin its contacts resist.
+    fn unbalanced_loads(&self) -> UnbalancedLoads {
+        let n = self.n();
+        let (mut force, mut torque) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
+        let mut spin = vec![SpinFreedom::Free; n];
+        for ExternalForce { bead, force: f } in &self.params.external_forces {
+            force[*bead as usize] += *f;
         }
         for c in self.contacts.touching() {
             let (h, n) = (&c.history, c.elastic_normal);
             let on_j = h.normal * n + h.tangential;
-            let torque = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
+            let moment = -0.5 * (1.0 - h.overlap) * h.normal.cross(h.tangential);
             let (i, j) = (c.i as usize, c.j as usize);
-            self.scratch_force[j] += on_j;
-            self.scratch_force[i] -= on_j;
-            self.scratch_torque[i] += torque;
-            self.scratch_torque[j] += torque;
-            self.scratch_spin[i].touch(h.normal);
-            self.scratch_spin[j].touch(h.normal);
+            force[j] += on_j;
+            force[i] -= on_j;
+            torque[i] += moment;
+            torque[j] += moment;
+            spin[i].touch(h.normal);
+            spin[j].touch(h.normal);
         }
-        let mobile = |(x, m): (&DVec3, &f64)| if *m > 0.0 { x.length() } else { 0.0 };
-        let max_force = (self.scratch_force.iter().zip(&self.mobility))
-            .map(mobile)
-            .fold(0.0, f64::max);
-        let max_moment = (self.scratch_torque.iter().zip(&self.mobility))
-            .map(mobile)
-            .fold(0.0, f64::max);
-        (max_force, max_moment)
+        let largest = |v: &[DVec3]| {
+            (v.iter().zip(&self.mobility))
+                .map(|(x, m)| if *m > 0.0 { x.length() } else { 0.0 })
+                .fold(0.0, f64::max)
+        };
+        UnbalancedLoads {
+            max_force: largest(&force),
+            max_moment: largest(&torque),
+            spin,
+        }
     }
 
     /// Number of touching pairs (positive deflection).
     pub fn contact_count(&self) -> usize {
         self.contacts.touching().count()
     }
+}
+
+/// What [`Md::unbalanced_loads`] finds.
+struct UnbalancedLoads {
+    /// Largest net force on a mobile bead, in a²P.
+    max_force: f64,
+    /// Largest net moment on a mobile bead, in a³P.
+    max_moment: f64,
+    spin: Vec<SpinFreedom>,
 }
 
 fn trace(m: &DMat3) -> f64 {
@@ -196,7 +205,7 @@ fn trace(m: &DMat3) -> f64 {
 /// Which part of a bead's spin its contacts can act on (a contact's torque
 /// is perpendicular to its normal).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum SpinFreedom {
+enum SpinFreedom {
     /// No contact: nothing acts on the spin.
     Free,
     /// All contact normals parallel to this unit vector: the spin about it

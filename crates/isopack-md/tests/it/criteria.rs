@@ -32,7 +32,7 @@ fn a_free_rattlers_spin_does_not_count_against_equilibrium() {
     let packing = spinning_trio();
     let mut params = MdParams::new(packing.material);
     params.cell = CellControl::Fixed;
-    let mut md = Md::new(packing, params).unwrap();
+    let md = Md::new(packing, params).unwrap();
     let inertia = 0.1;
     let touching_spin = 0.5 * inertia * 0.01f64.powi(2);
     let free_spin = 0.5 * inertia * 1.0;
@@ -55,7 +55,7 @@ fn a_spin_about_the_only_contacts_normal_does_not_count() {
         }
         let mut params = MdParams::new(packing.material);
         params.cell = CellControl::Fixed;
-        let mut md = Md::new(packing, params).unwrap();
+        let md = Md::new(packing, params).unwrap();
         md.observe().state.kinetic_energy_per_bead
     };
     let spin = 0.5 * 0.1 * 0.01f64.powi(2) / 3.0;
@@ -67,7 +67,7 @@ fn a_spin_about_the_only_contacts_normal_does_not_count() {
 #[test]
 fn the_paper_criteria_are_met_only_when_all_four_hold() {
     let criteria = Equilibrium::paper();
-    let mut md = Md::new(
+    let md = Md::new(
         spinning_trio(),
         MdParams::new(glass(Friction::Coulomb(0.3), 0.98)),
     )

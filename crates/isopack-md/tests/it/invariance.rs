@@ -2,8 +2,8 @@
 //! of all beads (property test).
 
 use isopack_core::{Cell, ContactRecord, DVec3, Friction, Packing};
-use isopack_md::{in_spatial_order, CellControl, Md, MdParams, StressControl};
-use isopack_neighbors::spatial_order;
+use isopack_md::{CellControl, Md, MdParams, StressControl};
+use isopack_neighbors::{in_spatial_order, spatial_order};
 use proptest::prelude::*;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
