@@ -62,6 +62,12 @@ fn allowed(krate: &str) -> &'static [&'static str] {
             "isopack-neighbors",
             "isopack-io",
         ],
+        "isopack-analysis" => &[
+            "isopack-core",
+            "isopack-contact",
+            "isopack-structure",
+            "isopack-rigidity",
+        ],
         other => panic!("crate {other} is not in the architecture's DAG: add it to docs/ARCHITECTURE.md and here"),
     }
 }
