@@ -15,7 +15,11 @@
 //! - [`rigidity`]: rigidity and stiffness matrices, floppy modes, h and k.
 //! - [`io`]: snapshots and LAMMPS dumps.
 //! - [`prep`]: the paper's preparation procedures as cached steps.
+//! - [`analysis`]: packing → backbone → metrics → rigidity, the paper's
+//!   reference values, Table IV.
+//! - [`simd`]: the instruction levels of the kernels (`ISOPACK_SIMD`).
 
+pub use isopack_analysis as analysis;
 pub use isopack_contact as contact;
 pub use isopack_core as types;
 pub use isopack_ed as ed;
@@ -24,4 +28,5 @@ pub use isopack_md as md;
 pub use isopack_neighbors as neighbors;
 pub use isopack_prep as prep;
 pub use isopack_rigidity as rigidity;
+pub use isopack_simd as simd;
 pub use isopack_structure as structure;

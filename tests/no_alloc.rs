@@ -27,7 +27,7 @@ fn count() {
 // SAFETY: every call is forwarded unchanged to the system allocator; the
 // counter is a const-initialised thread-local without destructor, so
 // counting itself never allocates.
-#[allow(unsafe_code)]
+#[allow(unsafe_code, reason = "a counting global allocator")]
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         count();

@@ -420,8 +420,8 @@ impl TopTwo {
 mod tests {
     use super::*;
 
-    fn levels() -> impl Iterator<Item = Simd> {
-        isopack_simd::Level::available().filter_map(Simd::at)
+    fn levels() -> Vec<Simd> {
+        Simd::each_available()
     }
 
     /// Against a sort, for lengths around a multiple of the group (the

@@ -110,12 +110,6 @@ impl Avx512 {
     }
 }
 
-impl fmt::Display for Simd {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        self.level().fmt(f)
-    }
-}
-
 /// The level an engine runs its kernels at, with its token.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Simd {
@@ -154,6 +148,17 @@ impl Simd {
         Ok(Simd::at(level).unwrap_or(Simd::Portable(Portable)))
     }
 
+    /// Every level this CPU has, lowest first, with its token: for code
+    /// that runs each path (the tests that compare them). Each level the
+    /// CPU lacks is named on stderr as skipped, so that a test run says
+    /// what it did not check.
+    pub fn each_available() -> Vec<Simd> {
+        for level in Level::ALL.into_iter().filter(|&l| !cpu_has(l)) {
+            eprintln!("skipped: instruction level {level}, which this CPU lacks");
+        }
+        Level::available().filter_map(Simd::at).collect()
+    }
+
     /// The level.
     pub fn level(self) -> Level {
         match self {
@@ -169,5 +174,11 @@ impl Simd {
             Simd::Avx512(token) => Some(token),
             _ => None,
         }
+    }
+}
+
+impl fmt::Display for Simd {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.level().fmt(f)
     }
 }

@@ -35,6 +35,12 @@ fn tokens_exist_exactly_where_the_cpu_has_the_features() {
     assert!(std_has(best) && Level::ALL.iter().all(|&l| l <= best || !std_has(l)));
     assert_eq!(Simd::best().level(), best);
     assert_eq!(Level::available().last(), Some(best));
+    let each: Vec<Level> = Simd::each_available()
+        .into_iter()
+        .map(Simd::level)
+        .collect();
+    let has: Vec<Level> = Level::ALL.into_iter().filter(|&l| std_has(l)).collect();
+    assert_eq!(each, has);
 }
 
 #[test]

@@ -517,7 +517,7 @@ mod tests {
             portable[2].contains("ContactHistory"),
             "contacts are recorded"
         );
-        for simd in isopack_simd::Level::available().filter_map(Simd::at) {
+        for simd in Simd::each_available() {
             assert_eq!(evaluations(simd), portable, "{simd}");
         }
     }

@@ -180,7 +180,7 @@ fn spin_group(hi: f64, w: &mut [f64], m: &[f64], t: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use isopack_simd::{Level, Portable};
+    use isopack_simd::Portable;
 
     const PORTABLE: Simd = Simd::Portable(Portable);
 
@@ -231,7 +231,7 @@ mod tests {
             lengths: DVec3::new(9.0, 10.0, 13.0),
             limit2: 1.0,
         };
-        for simd in Level::available().filter_map(Simd::at) {
+        for simd in Simd::each_available() {
             let (mut a, m, f) = beads(37);
             let mut b = a.clone();
             let sums = (

@@ -19,7 +19,7 @@ use crate::MdError;
 use isopack_neighbors::VerletList;
 use isopack_simd::Simd;
 use kick::{kick_spins, kick_velocities, VelocityKick};
-use setup::{bead_index, check_packing, mobility, thread_pool};
+use setup::{check_external_forces, check_packing, mobility, thread_pool};
 
 /// The bead whose `speed` is largest, a NaN counting as the largest (the
 /// first such bead); 0 for no beads (an engine has at least two). When a
@@ -90,17 +90,7 @@ impl Md {
         params.validate()?;
         let n = check_packing(&packing)?;
         let mobility = mobility(&params, n)?;
-        for f in &params.external_forces {
-            if f.bead as usize >= n {
-                return Err(bead_index("external_forces", f.bead, n));
-            }
-            if !f.force.is_finite() {
-                return Err(MdError::Packing(format!(
-                    "external force on bead {} is not finite",
-                    f.bead
-                )));
-            }
-        }
+        check_external_forces(&params.external_forces, n)?;
         let dt = params
             .time_step
             .resolve(&params.material, params.cell.reference_pressure())?;

@@ -6,7 +6,7 @@ use glam::DVec3;
 use isopack_core::Packing;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
-use crate::{MdError, MdParams};
+use crate::{ExternalForce, MdError, MdParams};
 
 /// A pool of `threads` threads, or none for one thread.
 pub(super) fn thread_pool(threads: usize) -> Result<Option<Arc<ThreadPool>>, MdError> {
@@ -23,8 +23,25 @@ pub(super) fn thread_pool(threads: usize) -> Result<Option<Arc<ThreadPool>>, MdE
         })
 }
 
-pub(super) fn bead_index(field: &'static str, bead: u32, n: usize) -> MdError {
-    MdError::BeadIndex { field, bead, n }
+/// Checks that each external force acts on one of the `n` beads and is
+/// finite.
+pub(super) fn check_external_forces(forces: &[ExternalForce], n: usize) -> Result<(), MdError> {
+    for f in forces {
+        if f.bead as usize >= n {
+            return Err(MdError::BeadIndex {
+                field: "external_forces",
+                bead: f.bead,
+                n,
+            });
+        }
+        if !f.force.is_finite() {
+            return Err(MdError::Packing(format!(
+                "external force on bead {} is not finite",
+                f.bead
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Checks the packing and returns its number of beads.

@@ -308,7 +308,7 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    use isopack_simd::{Level, Portable, Simd};
+    use isopack_simd::{Portable, Simd};
 
     use super::{Bins, Probe, SearchScratch};
     use crate::NeighborPair;
@@ -317,7 +317,7 @@ mod tests {
     /// the AVX2 and the AVX-512 builds with their intrinsics, where
     /// available.
     fn paths() -> Vec<Simd> {
-        Level::available().filter_map(Simd::at).collect()
+        Simd::each_available()
     }
 
     const PORTABLE: Simd = Simd::Portable(Portable);
@@ -525,6 +525,7 @@ mod tests {
     #[test]
     fn vector_conversion_matches_the_scalar_one() {
         let Some(token) = isopack_simd::Avx512::try_new() else {
+            eprintln!("skipped: the AVX-512 conversion, which this CPU lacks");
             return;
         };
         let (lengths, range) = (DVec3::new(8.0, 6.6, 9.9), 1.1);

@@ -5,7 +5,7 @@
 
 use isopack_core::{Cell, DVec3};
 use isopack_neighbors::{NeighborPair, VerletList};
-use isopack_simd::{Level, Simd};
+use isopack_simd::Simd;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -45,9 +45,7 @@ pub fn revision_7_system() -> (Cell, Vec<DVec3>) {
 #[test]
 fn a_list_build_gives_the_bits_of_engine_revision_7_at_every_level() {
     let (cell, s) = revision_7_system();
-    let levels: Vec<Simd> = Level::available().filter_map(Simd::at).collect();
-    assert!(!levels.is_empty());
-    for simd in levels {
+    for simd in Simd::each_available() {
         for parallel in [false, true] {
             let mut list = VerletList::new(1.0, 0.1).expect("list");
             list.set_simd(simd);
