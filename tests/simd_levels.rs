@@ -5,8 +5,7 @@
 //! contact-loop refactoring (`REVISION_7`, computed with this file's child
 //! test on main at f614eb3). Each level runs in a child process with
 //! `ISOPACK_SIMD` set, so the level reaches every engine the procedures
-//! build; a level this CPU lacks is skipped and named on stderr
-//! ([`Simd::each_available`]).
+//! build; a level this CPU lacks is skipped and named on stderr.
 
 use std::process::Command;
 
@@ -88,9 +87,15 @@ fn expected(level: Level) -> Vec<String> {
         .collect()
 }
 
+/// Every level this CPU has; each one it lacks is named as skipped.
+fn levels() -> Vec<Simd> {
+    Level::missing().for_each(|l| eprintln!("skipped: level {l}, which this CPU lacks"));
+    Simd::each_available()
+}
+
 #[test]
 fn every_level_reproduces_engine_revision_7() {
-    for level in Simd::each_available().into_iter().map(Simd::level) {
+    for level in levels().into_iter().map(Simd::level) {
         let out = Command::new(std::env::current_exe().expect("test binary"))
             .args([
                 "--exact",

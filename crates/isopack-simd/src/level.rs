@@ -48,6 +48,11 @@ impl Level {
         Level::ALL.into_iter().filter(|&l| cpu_has(l))
     }
 
+    /// The levels this CPU lacks, lowest first.
+    pub fn missing() -> impl Iterator<Item = Level> {
+        Level::ALL.into_iter().filter(|&l| !cpu_has(l))
+    }
+
     /// The level a value of [`ENV_VAR`] asks for on a CPU whose best level
     /// is `best`: `None` or empty gives `best`; a lower or equal level is
     /// granted; a higher one, or a name that is no level, is an error.
@@ -149,13 +154,9 @@ impl Simd {
     }
 
     /// Every level this CPU has, lowest first, with its token: for code
-    /// that runs each path (the tests that compare them). Each level the
-    /// CPU lacks is named on stderr as skipped, so that a test run says
-    /// what it did not check.
+    /// that runs each path (the tests that compare them; they name
+    /// [`Level::missing`] as skipped).
     pub fn each_available() -> Vec<Simd> {
-        for level in Level::ALL.into_iter().filter(|&l| !cpu_has(l)) {
-            eprintln!("skipped: instruction level {level}, which this CPU lacks");
-        }
         Level::available().filter_map(Simd::at).collect()
     }
 

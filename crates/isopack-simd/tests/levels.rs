@@ -41,6 +41,14 @@ fn tokens_exist_exactly_where_the_cpu_has_the_features() {
         .collect();
     let has: Vec<Level> = Level::ALL.into_iter().filter(|&l| std_has(l)).collect();
     assert_eq!(each, has);
+    let missing: Vec<Level> = Level::missing().collect();
+    assert_eq!(
+        missing,
+        Level::ALL
+            .into_iter()
+            .filter(|&l| !std_has(l))
+            .collect::<Vec<_>>()
+    );
 }
 
 #[test]

@@ -10,7 +10,7 @@ use std::process::Command;
 
 use isopack_core::Packing;
 use isopack_md::{dense_frictional_workload, Md, MdError, MdParams};
-use isopack_simd::{Simd, ENV_VAR};
+use isopack_simd::{Level, Simd, ENV_VAR};
 
 /// The pinned fingerprint of [`revision_7_run`].
 const REVISION_7: u64 = 0x433e_72a0_6766_b32f;
@@ -61,9 +61,15 @@ pub fn revision_7_run(simd: Option<Simd>) -> Packing {
     md.packing()
 }
 
+/// Every level this CPU has; each one it lacks is named as skipped.
+fn levels() -> Vec<Simd> {
+    Level::missing().for_each(|l| eprintln!("skipped: level {l}, which this CPU lacks"));
+    Simd::each_available()
+}
+
 #[test]
 fn an_md_run_gives_the_bits_of_engine_revision_7_at_every_level() {
-    for simd in Simd::each_available() {
+    for simd in levels() {
         assert_eq!(
             fingerprint(&revision_7_run(Some(simd))),
             REVISION_7,
@@ -109,7 +115,7 @@ fn child(value: &str, test: &str) -> (String, bool) {
 
 #[test]
 fn every_forced_level_gives_the_bits_of_engine_revision_7() {
-    for level in Simd::each_available().into_iter().map(Simd::level) {
+    for level in levels().into_iter().map(Simd::level) {
         let (out, ok) = child(
             level.name(),
             "bits::child_run_at_the_level_of_the_environment",

@@ -5,7 +5,7 @@
 
 use isopack_core::{Cell, DVec3};
 use isopack_neighbors::{NeighborPair, VerletList};
-use isopack_simd::Simd;
+use isopack_simd::{Level, Simd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -42,10 +42,16 @@ pub fn revision_7_system() -> (Cell, Vec<DVec3>) {
     (cell, s)
 }
 
+/// Every level this CPU has; each one it lacks is named as skipped.
+fn levels() -> Vec<Simd> {
+    Level::missing().for_each(|l| eprintln!("skipped: level {l}, which this CPU lacks"));
+    Simd::each_available()
+}
+
 #[test]
 fn a_list_build_gives_the_bits_of_engine_revision_7_at_every_level() {
     let (cell, s) = revision_7_system();
-    for simd in Simd::each_available() {
+    for simd in levels() {
         for parallel in [false, true] {
             let mut list = VerletList::new(1.0, 0.1).expect("list");
             list.set_simd(simd);
