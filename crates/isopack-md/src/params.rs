@@ -1,5 +1,5 @@
-//! The parameters of an MD run: time step, stress or cell control,
-//! external forces and their checks.
+//! Parameters of an MD run: material, cell control (stress or fixed), time
+//! step rule, skin, frozen beads, external forces, threads.
 
 use glam::DVec3;
 use isopack_contact::HertzMindlin;

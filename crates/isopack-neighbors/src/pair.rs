@@ -1,4 +1,4 @@
-//! One pair of the Verlet half list and its periodic image.
+//! A listed pair: its beads and the periodic image of j seen from i.
 
 use glam::DVec3;
 

@@ -1,5 +1,5 @@
-//! Linked cells in fractional coordinates with ghost cells, and the pair
-//! search over them (portable, AVX2 and AVX-512 kernels).
+//! Linked cells in fractional coordinates with ghost layers, binned into
+//! cell-ordered f32 columns for the pair search.
 
 use std::ops::Range;
 
