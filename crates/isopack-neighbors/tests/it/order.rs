@@ -42,9 +42,10 @@ fn spatial_order_shortens_index_distance_of_neighbours() {
     let mut s: Vec<DVec3> = (0..4096u32)
         .map(|k| DVec3::new((k % 16).into(), (k / 16 % 16).into(), (k / 256).into()) / 16.0)
         .collect();
-    // Deterministic shuffle (multiplicative hash permutation of 0..4096).
+    // Deterministic shuffle (multiplicative hash permutation of 0..4096,
+    // modulo 2³² as the hash is meant: an odd factor permutes the residues).
     s = (0..4096u32)
-        .map(|k| s[((k * 2_654_435_761u32) % 4096) as usize])
+        .map(|k| s[(k.wrapping_mul(2_654_435_761) % 4096) as usize])
         .collect();
     let spread = |s: &[DVec3]| {
         let mut list = VerletList::new(1.0, 0.1).expect("valid");
