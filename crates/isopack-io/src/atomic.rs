@@ -7,12 +7,28 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::IoError;
+use isopack_core::Packing;
+
+use crate::{validate_packing, IoError};
 
 /// Writes `text` to `path` atomically (temporary file in the same directory,
 /// fsync, rename). For tables and JSON results.
 pub fn write_text(path: impl AsRef<Path>, text: &str) -> Result<(), IoError> {
     write_atomic(path.as_ref(), text.as_bytes())
+}
+
+/// Checks `packing` (an invalid one is refused with the path), then writes
+/// `encode(packing)` to `path` atomically: the exporters' common frame.
+pub(crate) fn write_export(
+    path: &Path,
+    packing: &Packing,
+    encode: impl FnOnce(&Packing) -> Vec<u8>,
+) -> Result<(), IoError> {
+    validate_packing(packing).map_err(|source| IoError::Export {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_atomic(path, &encode(packing))
 }
 
 /// Writes `bytes` to `path` atomically. On failure the temporary file is

@@ -119,7 +119,7 @@ fn push_vec(text: &mut String, v: DVec3) {
 /// Appends ` x` with the shortest digits that read back to the same f64:
 /// plain notation for ordinary magnitudes, exponent notation otherwise (Rust
 /// never switches to exponents by itself, so 1e-300 would be 300 digits).
-fn push_num(text: &mut String, x: f64) {
+pub(crate) fn push_num(text: &mut String, x: f64) {
     let plain = x == 0.0 || (1e-4..1e7).contains(&x.abs());
     let _ = if plain {
         write!(text, " {x}")

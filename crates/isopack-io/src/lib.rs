@@ -19,7 +19,23 @@
 //!   (`ITEM: ENTRIES id1 id2 nx ny nz N Tx Ty Tz`) as LAMMPS text dumps that
 //!   OVITO and freud read, in reduced units, with a JSON sidecar stating the
 //!   units and how to convert them.
-//! - [`write_text`] writes any text file (tables, JSON) atomically.
+//! - [`read_lammps_packing`] reads a packing back from a LAMMPS `dump
+//!   custom` of the beads (`id`, `x y z` / `xu yu zu` / `xs ys zs` /
+//!   `xsu ysu zsu`, `radius` or `diameter`, optional velocities, spins,
+//!   forces, torques) and a `dump local` of the contacts: isopack's own
+//!   columns, or a user's through a [`ContactColumns`] mapping
+//!   (`i=1,j=2,fx=3,fy=4,fz=5`, the total force of LAMMPS'
+//!   `compute pair/local`, or `fn` with `tx ty tz`). Orthogonal periodic
+//!   boxes only; every problem is a [`DumpError`] naming file, line and
+//!   column. [`read_units_sidecar`] reads the material back from the
+//!   sidecar.
+//! - [`write_gsd`]: a one-frame GSD file (HOOMD-blue schema; OVITO, freud,
+//!   MDAnalysis): beads with diameters, the box centred on the origin,
+//!   contacts as bonds, per-bond N and T and exact f64 positions as `log/`
+//!   chunks. [`write_vtp`]: VTK XML PolyData for ParaView, beads as points
+//!   with a radius, contacts as lines with N and ‖T‖.
+//! - [`write_text`] writes any text file (tables, JSON) atomically; every
+//!   writer of this crate is atomic.
 //!
 //! ```
 //! use isopack_core::{fcc, Beads, Friction, Material, Packing};
@@ -37,24 +53,34 @@
 //! # std::fs::remove_file(&path).unwrap();
 //! ```
 //!
-//! What it does not: no physics and no analysis; it never prints. It does not
-//! read LAMMPS files back (they are an export format, snapshots are the
-//! archive format).
+//! What it does not: no physics and no analysis; it never prints. Snapshots
+//! are the archive format: a dump read back has no provenance, and its
+//! numbers are only as precise as the dump's text. No GSD or VTP reader
+//! (Python's `gsd` and ParaView read them). Contacts are never inferred from
+//! overlaps: a dump without its contact dump gives a packing without
+//! contacts.
 //!
 //! Paper: none of its equations; it stores the state of Sec. II B (cell
 //! lengths, `r = L·s`) and the contact forces of Sec. II A.
 
 mod atomic;
+mod dump_read;
 mod error;
 mod format;
+mod gsd;
 mod lammps;
 mod snapshot;
 mod validate;
+mod vtp;
 
 pub use atomic::write_text;
+pub use dump_read::{contacts_path_beside, read_lammps_packing, read_units_sidecar};
+pub use dump_read::{ColumnRef, ContactColumns, ContactField, DumpError, DumpInput, DumpProblem};
 pub use error::{IoError, PackingError, SnapshotError};
 pub use format::{FORMAT_VERSION, HEADER_LEN, MAGIC};
+pub use gsd::write_gsd;
 pub use lammps::{units_sidecar_path, write_lammps_contacts, write_lammps_dump};
 pub use snapshot::{decode_snapshot, encode_snapshot, read_snapshot, write_snapshot};
 pub use snapshot::{Provenance, Snapshot};
 pub use validate::validate_packing;
+pub use vtp::write_vtp;

@@ -116,3 +116,76 @@ pub fn tests_dir(folder: &str) -> PathBuf {
 pub fn bless() -> bool {
     std::env::var_os("ISOPACK_BLESS").is_some_and(|v| v == "1")
 }
+
+/// A compressed FCC crystal of 32 beads whose contacts agree with the
+/// positions (branch = nearest-image separation, deflection ~1e-3 a), with
+/// distinct normal forces, tangential forces orthogonal to the normals, and
+/// non-zero velocities, spins, forces and torques: what a dump must carry.
+pub fn touching_packing() -> Packing {
+    let contact_phi = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+    let (cell, s) = isopack_core::fcc(2, 1.0, contact_phi * 1.003).expect("valid lattice");
+    let mut beads = Beads::at_rest(s);
+    for b in 0..beads.len() {
+        let x = b as f64 + 1.0;
+        beads.vel[b] = DVec3::new(1e-3 * x, -2e-4, 0.5 / x);
+        beads.omega[b] = DVec3::new(0.1 * x, -0.0, 0.25);
+        beads.force[b] = DVec3::new(x.sin(), x.cos(), 1e-9);
+        beads.torque[b] = DVec3::new(1e-3 * x, -1e-7, x.sqrt());
+    }
+    let mut contacts = Vec::new();
+    for i in 0..beads.len() {
+        for j in i + 1..beads.len() {
+            let branch = cell.separation(beads.s[i], beads.s[j]);
+            if branch.length() < 1.0 {
+                let k = contacts.len() as f64;
+                let n = branch.normalize();
+                let t = n.cross(DVec3::new(0.3, -0.7, 0.2)).normalize() * (0.01 * k);
+                contacts.push(ContactRecord {
+                    i: i as u32,
+                    j: j as u32,
+                    branch,
+                    normal_force: 0.5 + 0.01 * k,
+                    tangential: t,
+                });
+            }
+        }
+    }
+    let material =
+        Material::from_kappa(181000.0, 0.3, Friction::Coulomb(0.3), 0.98).expect("valid material");
+    Packing {
+        cell,
+        diameter: 1.0,
+        beads,
+        contacts,
+        material,
+    }
+}
+
+/// Asserts that two packings agree: cell, material and contact pairs exactly,
+/// every number to `tol` (absolute, in reduced units).
+pub fn assert_same_packing(a: &Packing, b: &Packing, tol: f64) {
+    let close = |x: DVec3, y: DVec3, what: &str, k: usize| {
+        assert!((x - y).abs().max_element() <= tol, "{what} {k}: {x} vs {y}");
+    };
+    assert_eq!(a.cell.lengths(), b.cell.lengths());
+    assert_eq!(a.material, b.material);
+    assert_eq!(a.n(), b.n());
+    for k in 0..a.n() {
+        let (ra, rb) = (a.cell.to_real(a.beads.s[k]), b.cell.to_real(b.beads.s[k]));
+        close(ra, rb, "position", k);
+        close(a.beads.vel[k], b.beads.vel[k], "velocity", k);
+        close(a.beads.omega[k], b.beads.omega[k], "spin", k);
+        close(a.beads.force[k], b.beads.force[k], "force", k);
+        close(a.beads.torque[k], b.beads.torque[k], "torque", k);
+    }
+    assert_eq!(a.contacts.len(), b.contacts.len());
+    for (k, (x, y)) in a.contacts.iter().zip(&b.contacts).enumerate() {
+        assert_eq!((x.i, x.j), (y.i, y.j), "contact {k}");
+        close(x.branch, y.branch, "branch", k);
+        assert!(
+            (x.normal_force - y.normal_force).abs() <= tol,
+            "N of contact {k}"
+        );
+        close(x.tangential, y.tangential, "T", k);
+    }
+}

@@ -4,6 +4,8 @@
 mod atomic;
 mod bad_files;
 mod common;
+mod dump_read;
+mod export;
 mod lammps;
 mod properties;
 mod roundtrip;
