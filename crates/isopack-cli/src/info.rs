@@ -1,0 +1,152 @@
+//! `isopack info FILE`: what a snapshot or dump holds (beads, contacts,
+//! cell, Φ, material) and where it came from (provenance).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use isopack_core::Packing;
+use isopack_io::Provenance;
+use serde_json::{json, Value};
+
+use crate::load::{load, DumpArgs};
+use crate::output;
+
+/// Options of `isopack info`.
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// An isopack snapshot or a LAMMPS text dump of the beads.
+    pub file: PathBuf,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dump: DumpArgs,
+}
+
+/// Runs `isopack info`.
+pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
+    let loaded = load(&args.file, &args.dump)?;
+    let summary = summary(&loaded.packing);
+    if args.json {
+        let mut object = summary;
+        object["file"] = json!(args.file.display().to_string());
+        object["format"] = json!(loaded.format);
+        object["provenance"] = loaded
+            .provenance
+            .as_ref()
+            .map_or(Value::Null, provenance_json);
+        return output::line(&serde_json::to_string_pretty(&object)?);
+    }
+    output::line(&format!("{} ({})", args.file.display(), loaded.format))?;
+    output::line(&text(&summary))?;
+    match &loaded.provenance {
+        Some(p) => output::line(&provenance_text(p)),
+        None => output::line("provenance: none (not an isopack snapshot)"),
+    }
+}
+
+/// The packing's counts, cell and material, with the key names of
+/// `isopack analyse --json` (`phi`, ...). µ = ∞ is written `"inf"`.
+pub fn summary(p: &Packing) -> Value {
+    let m = &p.material;
+    json!({
+        "n": p.n(),
+        "contacts": p.contacts.len(),
+        "box": p.cell.lengths().to_array(),
+        "phi": p.solid_fraction(),
+        "diameter": p.diameter,
+        "material": {
+            "kappa": m.kappa(),
+            "poisson": m.poisson(),
+            "mu": number_or_inf(m.friction().mu()),
+            "zeta": m.zeta(),
+        },
+    })
+}
+
+/// A number, or `"inf"` for +∞ (JSON has no infinity).
+pub fn number_or_inf(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        json!("inf")
+    }
+}
+
+fn text(s: &Value) -> String {
+    let b = &s["box"];
+    let m = &s["material"];
+    let mu = match &m["mu"] {
+        Value::String(t) => t.clone(),
+        v => v.to_string(),
+    };
+    format!(
+        "beads: {}\ncontacts: {} (all recorded, before any force threshold)\ncell: {} × {} × {} a, Φ = {:.6}\nmaterial: κ = {}, ν = {}, µ = {mu}, ζ = {}",
+        s["n"], s["contacts"], b[0], b[1], b[2],
+        s["phi"].as_f64().unwrap_or(f64::NAN),
+        m["kappa"], m["poisson"], m["zeta"]
+    )
+}
+
+fn provenance_json(p: &Provenance) -> Value {
+    json!({
+        "procedure": p.procedure,
+        "step": p.step,
+        "seed": p.seed,
+        "parameters": p.parameters_json().unwrap_or(Value::Null),
+        "isopack_version": p.isopack_version,
+        "git_revision": p.git_revision,
+        "parent": p.parent,
+        "created_utc": p.created_unix_s.map(utc),
+    })
+}
+
+fn provenance_text(p: &Provenance) -> String {
+    let optional = |v: &Option<String>| v.clone().unwrap_or_else(|| "not recorded".into());
+    format!(
+        "made by: procedure {}, step {}, seed {}\nparameters: {}\nisopack version: {}\ngit revision: {}\nparent step key: {}\ncreated: {}",
+        p.procedure,
+        p.step,
+        p.seed,
+        p.parameters,
+        p.isopack_version,
+        optional(&p.git_revision),
+        optional(&p.parent),
+        optional(&p.created_unix_s.map(utc)),
+    )
+}
+
+/// `YYYY-MM-DDTHH:MM:SSZ` of a Unix time (proleptic Gregorian calendar,
+/// the civil-from-days conversion).
+fn utc(unix_s: u64) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let secs = unix_s % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::utc;
+
+    #[test]
+    fn utc_matches_known_dates() {
+        assert_eq!(utc(0), "1970-01-01T00:00:00Z");
+        // 2000-02-29 (a leap day of a century leap year) 12:34:56.
+        assert_eq!(utc(951_827_696), "2000-02-29T12:34:56Z");
+        assert_eq!(utc(4_102_444_799), "2099-12-31T23:59:59Z");
+    }
+}

@@ -1,0 +1,54 @@
+//! `isopack`: prepare the paper's packings (or variants from a procedure
+//! file), analyse packings made by isopack or by LAMMPS, export them to
+//! LAMMPS, GSD or VTP, tabulate finished runs, and show what a file holds.
+//!
+//! `main` only parses and dispatches; each subcommand is its own module.
+//! Errors are printed as one `error:` line and each distinct cause once,
+//! with exit code 1 (usage errors: clap's exit code 2).
+
+mod export;
+mod info;
+mod load;
+mod output;
+mod prepare;
+mod procedure_file;
+mod progress;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// isopack: model isotropic granular packings of Hertz-Mindlin beads
+/// (Agnolin & Roux 2007). Units are reduced: bead diameter a = 1, bead
+/// mass m = 1, pressure P = 1.
+#[derive(Parser)]
+#[command(name = "isopack", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Prepare packings: one of the paper's states, or a procedure file (TOML).
+    Prepare(prepare::PrepareArgs),
+    /// Export a packing as LAMMPS dumps, GSD (HOOMD, OVITO, freud) or VTP (ParaView).
+    Export(export::ExportArgs),
+    /// Show what a snapshot or dump holds and where it came from.
+    Info(info::InfoArgs),
+}
+
+fn main() -> ExitCode {
+    let result = match Cli::parse().command {
+        Command::Prepare(args) => prepare::run(&args),
+        Command::Export(args) => export::run(&args),
+        Command::Info(args) => info::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            output::report(&error);
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,218 @@
+//! `isopack prepare`: one of the paper's states (`--state D --n 4000`) or a
+//! procedure file, for one or more seeds, through isopack-prep's cached
+//! pipeline; each final packing is written as a snapshot
+//! `OUT/<procedure>-<seed>.isnap` with its provenance.
+
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use anyhow::{bail, Context};
+use clap::Args;
+use isopack_core::Packing;
+use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
+use isopack_prep::{step_key, Pipeline, Procedure, State, Step, StepRecord};
+use rayon::prelude::*;
+use serde_json::json;
+
+use crate::output;
+use crate::procedure_file::{read_procedure, set_beads, to_toml};
+use crate::progress::{describe, Progress};
+
+/// Options of `isopack prepare`.
+#[derive(Args, Debug)]
+pub struct PrepareArgs {
+    /// A procedure file (TOML, see examples/procedures/); or give --state.
+    #[arg(required_unless_present = "state", conflicts_with = "state")]
+    pub procedure: Option<PathBuf>,
+    /// One of the paper's states with a built-in procedure (A, D, ...).
+    #[arg(long)]
+    pub state: Option<String>,
+    /// Beads per sample, n = 4k³ (32, 108, 256, 500, ..., 4000) [default: 4000 with --state,
+    /// the file's otherwise].
+    #[arg(long)]
+    pub n: Option<usize>,
+    /// Seed of the first sample; sample k uses seed + k.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of samples (seeds).
+    #[arg(long, default_value_t = 1)]
+    pub samples: usize,
+    /// Samples run at once, one thread each [default: the machine's cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output directory: the snapshots, and the step cache in OUT/cache/.
+    #[arg(long, required_unless_present = "print_procedure")]
+    pub out: Option<PathBuf>,
+    /// Time limit of each MD stage of a --state procedure, in τ.
+    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
+    pub max_time: f64,
+    /// Ignore (and replace) the cached steps of these samples.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Print the procedure as TOML (a procedure file) and stop.
+    #[arg(long)]
+    pub print_procedure: bool,
+}
+
+/// Runs `isopack prepare`.
+pub fn run(args: &PrepareArgs) -> anyhow::Result<()> {
+    let procedure = procedure(args)?;
+    if args.print_procedure {
+        let origin = match &args.state {
+            Some(s) => format!("the paper's state {s}"),
+            None => "a procedure file".into(),
+        };
+        return output::line(to_toml(&procedure, &origin)?.trim_end());
+    }
+    let Some(out) = &args.out else {
+        bail!("--out DIR is required");
+    };
+    if args.samples == 0 {
+        bail!("--samples must be at least 1");
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
+    let pipeline = Pipeline::new(out.join("cache"));
+    let seeds: Vec<u64> = (0..args.samples as u64).map(|k| args.seed + k).collect();
+    for &seed in &seeds {
+        prune_cache(&pipeline, &procedure, seed, args.fresh)?;
+    }
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.clamp(1, seeds.len()))
+        .build()?;
+    let progress = Progress::new();
+    let n = beads(&procedure);
+    let results: Vec<anyhow::Result<String>> = pool.install(|| {
+        seeds
+            .par_iter()
+            .map(|&seed| {
+                let line = progress.line(format!("{}-{seed}", procedure.name), n);
+                let (packing, records) = pipeline
+                    .run(&procedure, seed, &mut |e| line.event(&e))
+                    .with_context(|| format!("procedure {}, seed {seed}", procedure.name))?;
+                line.finish();
+                finish(out, &procedure, seed, packing, &records)
+            })
+            .collect()
+    });
+    progress.clear();
+    for r in results {
+        output::line(&r?)?;
+    }
+    Ok(())
+}
+
+fn procedure(args: &PrepareArgs) -> anyhow::Result<Procedure> {
+    match (&args.procedure, &args.state) {
+        (Some(path), _) => {
+            let mut p = read_procedure(path)?;
+            if let Some(n) = args.n {
+                if !set_beads(&mut p, n) {
+                    bail!(
+                        "--n: procedure `{}` has no gas step to set the bead count of",
+                        p.name
+                    );
+                }
+            }
+            Ok(p)
+        }
+        (None, Some(state)) => {
+            let state: State = state.parse().map_err(anyhow::Error::msg)?;
+            Ok(Procedure::for_state(
+                state,
+                args.n.unwrap_or(4000),
+                args.max_time,
+            )?)
+        }
+        (None, None) => bail!("give a procedure file or --state"),
+    }
+}
+
+fn beads(procedure: &Procedure) -> usize {
+    procedure
+        .steps
+        .iter()
+        .find_map(|s| match s {
+            Step::Gas { n, .. } => Some(*n),
+            _ => None,
+        })
+        .unwrap_or(0)
+}
+
+/// Before a run: with `fresh`, removes this sample's cached steps; without,
+/// removes (with a warning) each cached step that does not read back, so
+/// the pipeline rebuilds it instead of failing.
+fn prune_cache(
+    pipeline: &Pipeline,
+    procedure: &Procedure,
+    seed: u64,
+    fresh: bool,
+) -> anyhow::Result<()> {
+    let mut parent = None;
+    for step in &procedure.steps {
+        let key = step_key(parent, seed, step)?;
+        parent = Some(key);
+        // The pipeline's file name of a step's output.
+        let path = pipeline
+            .cache_dir()
+            .join(format!("{}-{key:016x}.snap", step.name()));
+        if !path.exists() {
+            continue;
+        }
+        let stale = if fresh {
+            true
+        } else if let Err(e) = read_snapshot(&path) {
+            output::warn(&format!("{e}: rebuilding this step"));
+            true
+        } else {
+            false
+        };
+        if stale {
+            remove(&path)?;
+        }
+    }
+    Ok(())
+}
+
+fn remove(path: &Path) -> anyhow::Result<()> {
+    std::fs::remove_file(path).with_context(|| format!("cannot remove `{}`", path.display()))
+}
+
+/// Writes the final snapshot and says what was made.
+fn finish(
+    out: &Path,
+    procedure: &Procedure,
+    seed: u64,
+    packing: Packing,
+    records: &[StepRecord],
+) -> anyhow::Result<String> {
+    let last = records.last().context("the procedure has no step")?;
+    let parameters = json!({ "procedure": procedure, "steps": records });
+    let mut provenance = Provenance::new(&procedure.name, last.step.name(), seed, &parameters)?;
+    provenance.parent = Some(last.key.clone());
+    provenance.created_unix_s = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .ok()
+        .map(|d| d.as_secs());
+    let path = out.join(format!("{}-{seed}.isnap", procedure.name));
+    let summary = format!(
+        "{}-{seed}: n = {}, Φ = {:.4}, {} contacts; {}: {} → {}",
+        procedure.name,
+        packing.n(),
+        packing.solid_fraction(),
+        packing.contacts.len(),
+        last.step.name(),
+        describe(&last.outcome),
+        path.display()
+    );
+    write_snapshot(
+        &path,
+        &Snapshot {
+            packing,
+            provenance,
+        },
+    )?;
+    Ok(summary)
+}
