@@ -112,29 +112,27 @@ fn refuse_dump_options(path: &Path, args: &DumpArgs) -> anyhow::Result<()> {
 }
 
 fn load_dump(path: &Path, args: &DumpArgs) -> anyhow::Result<Packing> {
-    let material = material(path, args)?;
-    let contacts = match &args.contacts {
-        Some(c) => c.clone(),
-        None => {
-            let beside = contacts_path_beside(path);
-            if !beside.exists() {
-                bail!(
-                    "no contact dump `{}` beside `{}`: name one with --contacts FILE",
-                    beside.display(),
-                    path.display()
-                );
-            }
-            beside
-        }
-    };
     let columns = args.contact_columns.clone().unwrap_or_default();
-    Ok(read_lammps_packing(&DumpInput {
+    let mut input = DumpInput {
         beads: path,
-        contacts: Some(&contacts),
+        contacts: None,
         columns: &columns,
-        material,
+        material: material(path, args)?,
         pressure: args.pressure,
-    })?)
+    };
+    let beside = contacts_path_beside(path);
+    let contacts = args.contacts.as_deref().unwrap_or(&beside);
+    if !contacts.exists() && args.contacts.is_none() {
+        // The bead dump's own problems first, then the missing contacts.
+        read_lammps_packing(&input)?;
+        bail!(
+            "no contact dump `{}` beside `{}`: name one with --contacts FILE",
+            beside.display(),
+            path.display()
+        );
+    }
+    input.contacts = Some(contacts);
+    Ok(read_lammps_packing(&input)?)
 }
 
 /// The material from `--kappa` (with `--mu`, `--poisson`, `--zeta` or

@@ -99,22 +99,27 @@ fn bad_files_get_their_message() {
         "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 3\n0 3\n0 3\nITEM: ATOMS id type x y z\n1 1 1 1 1\n2 1 1.99 1 1\n",
     )
     .unwrap();
-    fails_with(&["info", arg(&dump), "--kappa", "39000"], "no contact dump");
+    let no_radius = "user.dump`: no `radius` or `diameter` column";
+    // The bead dump's problem comes before the missing contact dump.
+    fails_with(&["info", arg(&dump), "--kappa", "39000"], no_radius);
     let contacts = dir.join("user.contacts.dump");
     fs::write(
         &contacts,
         "ITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp pp\n0 3\n0 3\n0 3\nITEM: ENTRIES c_1[1] c_1[2] c_1[3]\n1 2 0.5\n",
     )
     .unwrap();
-    fails_with(
-        &["info", arg(&dump), "--kappa", "39000"],
-        "user.dump`: no `radius` or `diameter` column",
-    );
+    fails_with(&["info", arg(&dump), "--kappa", "39000"], no_radius);
     let with_radius = fs::read_to_string(&dump).unwrap().replace(
         "x y z\n1 1 1 1 1\n2 1 1.99 1 1",
         "x y z radius\n1 1 1 1 1 0.5\n2 1 1.99 1 1 0.5",
     );
     fs::write(&dump, with_radius).unwrap();
+    let elsewhere = dir.join("elsewhere.dump");
+    fs::copy(&dump, &elsewhere).unwrap();
+    fails_with(
+        &["info", arg(&elsewhere), "--kappa", "39000"],
+        "no contact dump `",
+    );
     fails_with(
         &["info", arg(&dump), "--kappa", "39000"],
         "columns `c_1[1] c_1[2] c_1[3]` are not isopack's",
