@@ -180,6 +180,18 @@ fn remove(path: &Path) -> anyhow::Result<()> {
     std::fs::remove_file(path).with_context(|| format!("cannot remove `{}`", path.display()))
 }
 
+/// A procedure name as a file name: `A'` → `Ap`, other characters that
+/// are not letters, digits, `-` or `_` → `_`.
+fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| match c {
+            '\'' => 'p',
+            c if c.is_ascii_alphanumeric() || c == '-' || c == '_' => c,
+            _ => '_',
+        })
+        .collect()
+}
+
 /// Writes the final snapshot and says what was made.
 fn finish(
     out: &Path,
@@ -196,7 +208,7 @@ fn finish(
         .duration_since(UNIX_EPOCH)
         .ok()
         .map(|d| d.as_secs());
-    let path = out.join(format!("{}-{seed}.isnap", procedure.name));
+    let path = out.join(format!("{}-{seed}.isnap", file_stem(&procedure.name)));
     let summary = format!(
         "{}-{seed}: n = {}, Φ = {:.4}, {} contacts; {}: {} → {}",
         procedure.name,
@@ -215,4 +227,16 @@ fn finish(
         },
     )?;
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_stem;
+
+    #[test]
+    fn procedure_names_become_safe_file_stems() {
+        assert_eq!(file_stem("A'"), "Ap");
+        assert_eq!(file_stem("D-µ0.1"), "D-_0_1");
+        assert_eq!(file_stem("../x"), "___x");
+    }
 }
