@@ -249,3 +249,32 @@ fn vtp_is_polydata_with_beads_and_half_contacts() {
         }
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+
+    /// Any valid packing: the GSD's f64 chunks hold its centred positions,
+    /// bonds and forces exactly, and the VTP has one point per bead and
+    /// contact point and two lines per contact.
+    #[test]
+    fn any_packing_exports_exactly(snapshot in crate::properties::snapshot()) {
+        let dir = scratch("export_any");
+        let p = snapshot.packing;
+        write_gsd(dir.join("p.gsd"), &p).unwrap();
+        let chunks = read_gsd(&fs::read(dir.join("p.gsd")).unwrap());
+        let half = 0.5 * p.cell.lengths();
+        let centred: Vec<f64> = p.beads.s.iter().flat_map(|&s| (p.cell.to_real(s) - half).to_array()).collect();
+        proptest::prop_assert_eq!(chunks["log/particles/position_f64"].f64s(), centred);
+        let group: Vec<u32> = p.contacts.iter().flat_map(|c| [c.i, c.j]).collect();
+        proptest::prop_assert_eq!(chunks["bonds/group"].u32s(), group);
+        let normal: Vec<f64> = p.contacts.iter().map(|c| c.normal_force).collect();
+        proptest::prop_assert_eq!(chunks["log/bonds/normal_force"].f64s(), normal);
+        write_vtp(dir.join("p.vtp"), &p).unwrap();
+        let (points, lines, arrays) = vtp_arrays(&fs::read_to_string(dir.join("p.vtp")).unwrap());
+        proptest::prop_assert_eq!((points, lines), (p.n() + 2 * p.contacts.len(), 2 * p.contacts.len()));
+        let tangential = &arrays[&("CellData".to_string(), "tangential_norm".to_string())].1;
+        for (k, c) in p.contacts.iter().enumerate() {
+            proptest::prop_assert_eq!(tangential[2 * k], c.tangential.length());
+        }
+    }
+}

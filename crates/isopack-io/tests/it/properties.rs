@@ -24,7 +24,7 @@ fn frac() -> impl Strategy<Value = DVec3> {
 }
 
 prop_compose! {
-    fn snapshot()(n in 2usize..12)
+    pub fn snapshot()(n in 2usize..12)
         (s in prop::collection::vec(frac(), n),
          columns in prop::collection::vec((vec3(), vec3(), vec3(), vec3()), n),
          pairs in prop::collection::btree_set((0..n as u32, 0..n as u32), 0..20),
