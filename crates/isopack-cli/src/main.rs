@@ -6,13 +6,16 @@
 //! Errors are printed as one `error:` line and each distinct cause once,
 //! with exit code 1 (usage errors: clap's exit code 2).
 
+mod analyse;
 mod export;
 mod info;
 mod load;
+mod mechanics;
 mod output;
 mod prepare;
 mod procedure_file;
 mod progress;
+mod table;
 
 use std::process::ExitCode;
 
@@ -32,6 +35,10 @@ struct Cli {
 enum Command {
     /// Prepare packings: one of the paper's states, or a procedure file (TOML).
     Prepare(prepare::PrepareArgs),
+    /// Measure packings: backbone, z*, x_i, Z(α), X1/M1/M2, stress, residuals, rigidity, order.
+    Analyse(analyse::AnalyseArgs),
+    /// Table IV beside the paper's values from a folder of finished snapshots.
+    Table(table::TableArgs),
     /// Export a packing as LAMMPS dumps, GSD (HOOMD, OVITO, freud) or VTP (ParaView).
     Export(export::ExportArgs),
     /// Show what a snapshot or dump holds and where it came from.
@@ -41,6 +48,8 @@ enum Command {
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Prepare(args) => prepare::run(&args),
+        Command::Analyse(args) => analyse::run(&args),
+        Command::Table(args) => table::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Info(args) => info::run(&args),
     };

@@ -8,9 +8,10 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 use anyhow::{bail, Context};
 use clap::Args;
+use isopack_analysis::RunProvenance;
 use isopack_core::Packing;
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
-use isopack_prep::{step_key, Pipeline, Procedure, State, Step, StepRecord};
+use isopack_prep::{step_key, Pipeline, Procedure, State, Step, StepRecord, ENGINE_REVISION};
 use rayon::prelude::*;
 use serde_json::json;
 
@@ -180,6 +181,18 @@ fn remove(path: &Path) -> anyhow::Result<()> {
     std::fs::remove_file(path).with_context(|| format!("cannot remove `{}`", path.display()))
 }
 
+/// The source tree's git revision, `-dirty` with uncommitted changes, when
+/// git can tell (not for an installed binary).
+fn git_revision() -> Option<String> {
+    let run = RunProvenance::capture(Vec::new(), ENGINE_REVISION);
+    let dirty = if run.git_dirty == Some(true) {
+        "-dirty"
+    } else {
+        ""
+    };
+    run.git_revision.map(|r| format!("{r}{dirty}"))
+}
+
 /// A procedure name as a file name: `A'` → `Ap`, other characters that
 /// are not letters, digits, `-` or `_` → `_`.
 fn file_stem(name: &str) -> String {
@@ -208,6 +221,7 @@ fn finish(
         .duration_since(UNIX_EPOCH)
         .ok()
         .map(|d| d.as_secs());
+    provenance.git_revision = git_revision();
     let path = out.join(format!("{}-{seed}.isnap", file_stem(&procedure.name)));
     let summary = format!(
         "{}-{seed}: n = {}, Φ = {:.4}, {} contacts; {}: {} → {}",

@@ -1,6 +1,7 @@
 //! Tests of the `isopack` binary, run as a user runs it: every subcommand,
 //! and bad input with the message each gets (never a panic).
 
+mod analyse;
 mod common;
 mod export;
 mod info;

@@ -1,0 +1,179 @@
+//! `isopack analyse PACKING...`: backbone, coordination, force moments,
+//! stress and residuals, rigidity and crystalline order of each packing,
+//! through isopack-analysis (the same function the xtask uses).
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use isopack_analysis::{analyse, Analysis, AnalysisParams, Column, StateResult};
+use isopack_core::Packing;
+use isopack_structure::{bond_order, BondOrder, BondOrderParams};
+use serde_json::{json, Map, Value};
+
+use crate::load::{load, DumpArgs};
+use crate::mechanics::Mechanics;
+use crate::output;
+
+/// Bond cutoff of the crystalline-order indicators, in a (Table I: 1.35).
+const ORDER_CUTOFF: f64 = 1.35;
+
+/// Options of `isopack analyse`.
+#[derive(Args, Debug)]
+pub struct AnalyseArgs {
+    /// Isopack snapshots or LAMMPS text dumps of the beads.
+    #[arg(required = true)]
+    pub packings: Vec<PathBuf>,
+    /// Print one JSON object (the table-iv.json keys phi, z_star, x0, x2, Z2, M1, M2,
+    /// h_per_dof, z0, with the full metrics, rigidity, stress and order).
+    #[arg(long)]
+    pub json: bool,
+    /// Skip the rigidity check (the costly part: a sparse Cholesky factorisation).
+    #[arg(long)]
+    pub no_rigidity: bool,
+    #[command(flatten)]
+    pub dump: DumpArgs,
+}
+
+/// One packing's measurements.
+pub struct Measured {
+    /// The packing.
+    pub packing: Packing,
+    /// Backbone, metrics, rigidity.
+    pub analysis: Analysis,
+    /// Stress and equilibrium residuals.
+    pub mechanics: Mechanics,
+    /// Crystalline order at dc = 1.35 a.
+    pub order: BondOrder,
+}
+
+/// Runs `isopack analyse`.
+pub fn run(args: &AnalyseArgs) -> anyhow::Result<()> {
+    let mut objects = Vec::with_capacity(args.packings.len());
+    for path in &args.packings {
+        let packing = load(path, &args.dump)?.packing;
+        let m = measure(packing, !args.no_rigidity)
+            .map_err(|e| e.context(format!("analysing `{}`", path.display())))?;
+        if args.json {
+            objects.push(to_json(path, &m));
+        } else {
+            output::line(&to_text(path, &m))?;
+        }
+    }
+    if !args.json {
+        return Ok(());
+    }
+    let object = match <[Value; 1]>::try_from(objects) {
+        Ok([one]) => one,
+        Err(many) => json!({ "packings": many }),
+    };
+    output::line(&serde_json::to_string_pretty(&object)?)
+}
+
+/// Analyses `packing` (with the rigidity check when `rigidity`).
+pub fn measure(packing: Packing, rigidity: bool) -> anyhow::Result<Measured> {
+    let mut params = AnalysisParams::default();
+    if !rigidity {
+        params.rigidity = None;
+    }
+    let analysis = analyse(&packing, &params)?;
+    let mechanics = Mechanics::of(&packing, &analysis.backbone.in_backbone);
+    let order = bond_order(&packing, BondOrderParams::paper(ORDER_CUTOFF))?;
+    Ok(Measured {
+        packing,
+        analysis,
+        mechanics,
+        order,
+    })
+}
+
+/// The table columns of one sample, by their `table-iv.json` keys.
+pub fn columns(analysis: &Analysis) -> Map<String, Value> {
+    let mut one = StateResult::default();
+    one.push(analysis);
+    Column::ALL
+        .into_iter()
+        .filter_map(|c| one.stat(c).map(|s| (c.key().to_string(), json!(s.mean))))
+        .collect()
+}
+
+fn to_json(path: &Path, m: &Measured) -> Value {
+    let mut object = columns(&m.analysis);
+    let extra = json!({
+        "file": path.display().to_string(),
+        "n": m.packing.n(),
+        "pressure": m.mechanics.pressure,
+        "mechanics": m.mechanics,
+        "metrics": m.analysis.metrics,
+        "rigidity": m.analysis.rigidity,
+        "order": m.order,
+    });
+    if let Value::Object(extra) = extra {
+        object.extend(extra);
+    }
+    Value::Object(object)
+}
+
+fn to_text(path: &Path, m: &Measured) -> String {
+    let a = &m.analysis;
+    let x = &a.metrics;
+    let opt =
+        |v: Option<f64>, digits: usize| v.map_or("—".to_string(), |v| format!("{v:.digits$}"));
+    let distribution: Vec<String> = x
+        .contact_distribution
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| **f > 0.0)
+        .map(|(i, f)| format!("x{i} = {:.2}%", 100.0 * f))
+        .collect();
+    let s = &m.mechanics;
+    let mut out = format!(
+        "{}: n = {}, Φ = {:.5}\n\
+         backbone: {} rattlers (x0 = {:.2}%), x2 = {:.2}%, z = {:.4}, z* = {}\n\
+         contacts per bead: {}\n\
+         normal forces: ⟨N⟩ = {} a²P, Z(2) = {}, Z(5/3) = {}\n\
+         friction mobilisation: X1 = {}, M1 = {}, M2 = {}\n\
+         stress: P = {:.6}, σ = diag({:.6}, {:.6}, {:.6}), largest stress error {:.1e}\n\
+         residuals (backbone): max net force {:.1e} a²P, max net moment {:.1e} a³P\n\
+         order (dc = {ORDER_CUTOFF} a): Q6 = {:.4}, crystalline fraction {:.4}\n",
+        path.display(),
+        m.packing.n(),
+        x.solid_fraction,
+        a.backbone.rattlers.len(),
+        100.0 * x.x0,
+        100.0 * x.x2,
+        x.z,
+        opt(x.z_star, 4),
+        distribution.join(", "),
+        opt(x.mean_normal_force, 4),
+        opt(x.z2, 4),
+        opt(x.z5_3, 4),
+        opt(x.forces.x1, 4),
+        opt(x.forces.m1, 4),
+        opt(x.forces.m2, 4),
+        s.pressure,
+        s.stress[0][0],
+        s.stress[1][1],
+        s.stress[2][2],
+        s.stress_error,
+        s.max_force,
+        s.max_moment,
+        m.order.global_q6,
+        m.order.crystalline_fraction,
+    );
+    out.push_str(&match &a.rigidity {
+        None => "rigidity: not checked".to_string(),
+        Some(r) if r.rigid => format!(
+            "rigidity: rigid; k = {}, h = {}, h/N*_f = {}, z0 = {}",
+            r.k.map_or("—".into(), |v| v.to_string()),
+            r.h.map_or("—".into(), |v| v.to_string()),
+            opt(r.h_per_dof, 4),
+            opt(r.z0, 4)
+        ),
+        Some(r) => format!(
+            "rigidity: FLOPPY{}",
+            r.failing_bead
+                .map_or(String::new(), |b| format!(" (failing pivot at bead {b})"))
+        ),
+    });
+    out
+}
