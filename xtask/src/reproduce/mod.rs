@@ -30,8 +30,9 @@ pub struct ReproduceArgs {
     /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
     #[arg(long)]
     full: bool,
-    /// States to build, comma-separated (implemented: A, D).
-    #[arg(long, value_delimiter = ',', default_value = "A,D")]
+    /// States to build, comma-separated: A, A' (or Ap), B, C, D, Z. B
+    /// builds on D's packings and C on A's, from the same cache.
+    #[arg(long, value_delimiter = ',', default_value = "A,B,C,D")]
     states: Vec<String>,
     /// Output directory (tables, dumps, and the step cache in `cache/`).
     #[arg(long, default_value = "target/reproduce")]
@@ -83,36 +84,25 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     let pipeline = Pipeline::new(args.out.join("cache"));
 
-    let jobs: Vec<(State, usize)> = states
-        .iter()
-        .flat_map(|&s| (0..samples).map(move |k| (s, k)))
-        .collect();
+    let chains = job_chains(&states, samples);
+    let jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
     let bars = Bars::new(&jobs, n);
     let start = Instant::now();
     let finished: Vec<anyhow::Result<Sample>> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(state, index)| {
-                let procedure = Procedure::for_state(state, n, args.max_time)?;
-                let seed = args.seed + index as u64;
-                let bar = bars.get(state, index);
-                let (packing, records) = pipeline
-                    .run(&procedure, seed, &mut |event| bar.event(&event))
-                    .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
-                bar.finish();
-                let analysis = analyse(&packing, &AnalysisParams::default())
-                    .with_context(|| format!("analysis of state {state}, sample {index}"))?;
-                Ok(Sample {
-                    state,
-                    index,
-                    packing,
-                    records,
-                    analysis,
+        chains
+            .par_iter()
+            .flat_map_iter(|chain| {
+                // In order: the state built on another finds it in the cache.
+                chain.iter().map(|&(state, index)| {
+                    let seed = args.seed + index as u64;
+                    prepare_sample(&pipeline, state, index, seed, n, args.max_time, &bars)
                 })
             })
             .collect()
     });
     bars.clear();
-    let finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
+    let mut finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
+    finished.sort_by_key(|s| (s.state, s.index));
     let wall = start.elapsed().as_secs_f64();
 
     for s in &finished {
@@ -145,6 +135,51 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The (state, sample) jobs in chains run one after the other: a state
+/// built on another (B on D, C on A) follows it in the same chain when both
+/// are asked for, so their shared steps are built once and never by two
+/// threads at the same time. Chains of different samples run in parallel.
+fn job_chains(states: &[State], samples: usize) -> Vec<Vec<(State, usize)>> {
+    let mut chains = Vec::new();
+    for k in 0..samples {
+        for &state in states {
+            let base = state.builds_on().filter(|b| states.contains(b));
+            if states.iter().any(|s| s.builds_on() == Some(state)) {
+                continue; // runs in the chain of the state built on it
+            }
+            chains.push(base.into_iter().chain([state]).map(|s| (s, k)).collect());
+        }
+    }
+    chains
+}
+
+/// Prepares one sample through the cached pipeline and analyses it.
+fn prepare_sample(
+    pipeline: &Pipeline,
+    state: State,
+    index: usize,
+    seed: u64,
+    n: usize,
+    max_time: f64,
+    bars: &Bars,
+) -> anyhow::Result<Sample> {
+    let procedure = Procedure::for_state(state, n, max_time)?;
+    let bar = bars.get(state, index);
+    let (packing, records) = pipeline
+        .run(&procedure, seed, &mut |event| bar.event(&event))
+        .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
+    bar.finish();
+    let analysis = analyse(&packing, &AnalysisParams::default())
+        .with_context(|| format!("analysis of state {state}, sample {index}"))?;
+    Ok(Sample {
+        state,
+        index,
+        packing,
+        records,
+        analysis,
+    })
+}
+
 fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     let mut states: Vec<State> = names
         .iter()
@@ -153,7 +188,7 @@ fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     states.sort();
     states.dedup();
     if states.is_empty() {
-        bail!("--states is empty (implemented: A, D)");
+        bail!("--states is empty (known: A, A' (or Ap), B, C, D, Z)");
     }
     Ok(states)
 }
@@ -169,55 +204,74 @@ fn collect(samples: &[Sample]) -> BTreeMap<String, isopack_analysis::StateResult
     out
 }
 
-/// One line per sample: how its MD stage ended and what the rigidity check
-/// says, so a sample stopped by the time limit or with a floppy backbone is
-/// never silently counted.
+/// One line per sample: how each of its MD stages ended (B and C run the
+/// stages of D and A first), the residuals of the last one, and what the
+/// rigidity check says, so a sample stopped by the time limit or with a
+/// floppy backbone is never silently counted.
 fn sample_lines(samples: &[Sample]) -> String {
-    let mut out = String::from("\n| sample | MD outcome | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut out = String::from("\n| sample | MD stages | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for s in samples {
-        for r in &s.records {
-            if let StepOutcome::Md {
-                equilibrium,
-                duration,
-                steps,
-                max_force,
-                stress_error,
-                kinetic_energy_per_bead,
-                quenches,
-            } = r.outcome
-            {
-                let verdict = match (equilibrium, quenches) {
-                    (true, 0) => "equilibrium".to_string(),
-                    (true, q) => format!("equilibrium ({q} quench)"),
-                    (false, _) => "TIME LIMIT (not equilibrated)".to_string(),
-                };
-                let r = s.analysis.rigidity.as_ref();
-                let rigid = match r.map(|r| (r.rigid, r.failing_bead)) {
-                    Some((true, _)) => "rigid".to_string(),
-                    Some((false, Some(b))) => format!("FLOPPY (bead {b})"),
-                    Some((false, None)) => "FLOPPY".to_string(),
-                    None => "not checked".to_string(),
-                };
-                let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
-                let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
-                out.push_str(&format!(
-                    "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
-                    s.state,
-                    s.index,
-                    opt(r.and_then(|r| r.k)),
-                    opt(r.and_then(|r| r.h)),
-                    optf(r.and_then(|r| r.h_per_dof)),
-                    optf(r.and_then(|r| r.z0))
-                ));
-            }
-        }
+        let md: Vec<&StepOutcome> = s
+            .records
+            .iter()
+            .map(|r| &r.outcome)
+            .filter(|o| matches!(o, StepOutcome::Md { .. }))
+            .collect();
+        let verdicts: Vec<String> = md.iter().map(|o| md_verdict(o)).collect();
+        let Some(&&StepOutcome::Md {
+            duration,
+            steps,
+            max_force,
+            stress_error,
+            kinetic_energy_per_bead,
+            ..
+        }) = md.last()
+        else {
+            continue;
+        };
+        let r = s.analysis.rigidity.as_ref();
+        let rigid = match r.map(|r| (r.rigid, r.failing_bead)) {
+            Some((true, _)) => "rigid".to_string(),
+            Some((false, Some(b))) => format!("FLOPPY (bead {b})"),
+            Some((false, None)) => "FLOPPY".to_string(),
+            None => "not checked".to_string(),
+        };
+        let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
+        let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
+        out.push_str(&format!(
+            "| {}-{} | {} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
+            s.state,
+            s.index,
+            verdicts.join(" → "),
+            opt(r.and_then(|r| r.k)),
+            opt(r.and_then(|r| r.h)),
+            optf(r.and_then(|r| r.h_per_dof)),
+            optf(r.and_then(|r| r.z0))
+        ));
     }
     out
 }
 
+/// "equilibrium", "equilibrium (1 quench)" or a loud time-limit mark.
+fn md_verdict(outcome: &StepOutcome) -> String {
+    match outcome {
+        StepOutcome::Md {
+            equilibrium: true,
+            quenches: 0,
+            ..
+        } => "equilibrium".to_string(),
+        StepOutcome::Md {
+            equilibrium: true,
+            quenches,
+            ..
+        } => format!("equilibrium ({quenches} quench)"),
+        _ => "TIME LIMIT (not equilibrated)".to_string(),
+    }
+}
+
 /// Dumps of the final packing and its metrics as JSON.
 fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::Result<()> {
-    let stem = format!("{}-{}", s.state, s.index);
+    let stem = format!("{}-{}", s.state.file_stem(), s.index);
     isopack_io::write_lammps_dump(out.join(format!("{stem}.dump")), &s.packing, 0)?;
     isopack_io::write_lammps_contacts(out.join(format!("{stem}.contacts.dump")), &s.packing, 0)?;
     let json = serde_json::json!({
@@ -231,4 +285,32 @@ fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::R
         &serde_json::to_string_pretty(&json)?,
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_job_runs_once_and_after_the_state_it_builds_on() {
+        let states = [State::A, State::B, State::C, State::D, State::Z];
+        let chains = job_chains(&states, 3);
+        let mut jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
+        for chain in &chains {
+            for (pos, (state, k)) in chain.iter().enumerate() {
+                if let Some(base) = state.builds_on() {
+                    assert!(chain[..pos].contains(&(base, *k)), "{chain:?}");
+                }
+            }
+        }
+        jobs.sort();
+        let mut expected: Vec<(State, usize)> = states
+            .iter()
+            .flat_map(|&s| (0..3).map(move |k| (s, k)))
+            .collect();
+        expected.sort();
+        assert_eq!(jobs, expected);
+        // B alone still builds (D's steps run inside its own procedure).
+        assert_eq!(job_chains(&[State::B], 1), vec![vec![(State::B, 0)]]);
+    }
 }
