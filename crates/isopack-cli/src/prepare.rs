@@ -17,7 +17,7 @@ use serde_json::json;
 
 use crate::output;
 use crate::procedure_file::{read_procedure, set_beads, to_toml};
-use crate::progress::{describe, Progress};
+use crate::progress::Progress;
 
 /// Options of `isopack prepare`.
 #[derive(Args, Debug)]
@@ -230,7 +230,7 @@ fn finish(
         packing.solid_fraction(),
         packing.contacts.len(),
         last.step.name(),
-        describe(&last.outcome),
+        last.outcome,
         path.display()
     );
     write_snapshot(

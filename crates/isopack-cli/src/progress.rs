@@ -7,7 +7,7 @@ use std::io::IsTerminal;
 use std::sync::Mutex;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use isopack_prep::{Event, StepOutcome};
+use isopack_prep::Event;
 
 /// Simulated time between two plain lines, in τ.
 const LOG_EVERY_TAU: f64 = 50.0;
@@ -95,7 +95,7 @@ impl Line {
                 self.say(&msg, log);
             }
             Event::StepFinished { record, .. } => {
-                let text = format!("{}: {}", record.step.name(), describe(&record.outcome));
+                let text = format!("{}: {}", record.step.name(), record.outcome);
                 self.say(&text, true);
             }
         }
@@ -113,36 +113,6 @@ impl Line {
             Some(b) => b.set_message(msg.to_string()),
             None if log => eprintln!("[{}] {msg}", self.label),
             None => {}
-        }
-    }
-}
-
-/// A step's outcome in words and units.
-pub fn describe(outcome: &StepOutcome) -> String {
-    match outcome {
-        StepOutcome::Gas {
-            collisions_per_bead,
-            order_parameter,
-        } => format!(
-            "melted after {collisions_per_bead:.1} collisions per bead (√n × FCC order parameter {order_parameter:.2})"
-        ),
-        StepOutcome::Md {
-            equilibrium,
-            duration,
-            steps,
-            max_force,
-            stress_error,
-            kinetic_energy_per_bead,
-            quenches,
-        } => {
-            let verdict = if *equilibrium {
-                "equilibrium reached"
-            } else {
-                "TIME LIMIT reached before equilibrium"
-            };
-            format!(
-                "{verdict} after {duration:.1} τ ({steps} steps, {quenches} quench(es)); max net force {max_force:.1e} a²P, stress error {stress_error:.1e}, kinetic energy {kinetic_energy_per_bead:.1e} Pa³ per bead"
-            )
         }
     }
 }

@@ -3,15 +3,28 @@
 //! corrupt cache entry is rebuilt with a warning, and bad input is named.
 
 use std::fs;
+use std::path::Path;
 
-use crate::common::{arg, fails_with, isopack, ok, prepare_a, procedures_dir, scratch};
+use crate::common::{arg, fails_with, isopack, json, ok, prepare_a, procedures_dir, scratch};
+
+/// The paper's states, their example files' stems, and a bead count at
+/// which each runs in seconds (the event-driven steps of A' and C need
+/// three neighbour reaches per cell edge: n = 108).
+const STATES: [(&str, &str, &str); 6] = [
+    ("A", "A", "32"),
+    ("A'", "Ap", "108"),
+    ("B", "B", "32"),
+    ("C", "C", "108"),
+    ("D", "D", "32"),
+    ("Z", "Z", "32"),
+];
 
 /// Each example file prints back as exactly the procedure of its state:
 /// same TOML, hence the same serde value and the same cache keys.
 #[test]
 fn example_files_are_the_built_in_states() {
-    for state in ["A", "D"] {
-        let file = procedures_dir().join(format!("{state}.toml"));
+    for (state, stem, _) in STATES {
+        let file = procedures_dir().join(format!("{stem}.toml"));
         assert!(
             file.exists(),
             "{} missing: write it with `isopack prepare --state {state} --print-procedure`",
@@ -32,45 +45,47 @@ fn example_files_are_the_built_in_states() {
     }
 }
 
-/// The file at `--n 32` and `--state A --n 32`, in separate folders (no
-/// shared cache): the same packing, bit for bit.
+/// Each example file at a small n and `--state S` at the same n, in
+/// separate folders (no shared cache): the same packing, bit for bit.
 #[test]
-fn a_file_and_its_state_make_the_same_packing() {
-    let (by_file, by_state) = (scratch("prepare_by_file"), scratch("prepare_by_state"));
-    let file = procedures_dir().join("A.toml");
-    ok(&[
-        "prepare",
-        arg(&file),
-        "--n",
-        "32",
-        "--seed",
-        "5",
-        "--out",
-        arg(&by_file),
-    ]);
-    prepare_a(5, &by_state, &[]);
-    let a = ok(&["info", "--json", arg(&by_file.join("A-5.isnap"))]);
-    let b = ok(&["info", "--json", arg(&by_state.join("A-5.isnap"))]);
-    let (a, b) = (crate::common::json(&a), crate::common::json(&b));
-    for key in ["n", "contacts", "box", "phi", "material"] {
-        assert_eq!(a[key], b[key], "{key}");
+fn each_file_and_its_state_make_the_same_packing() {
+    for (state, stem, n) in STATES {
+        let by_file = scratch(&format!("prepare_by_file_{stem}"));
+        let by_state = scratch(&format!("prepare_by_state_{stem}"));
+        let file = procedures_dir().join(format!("{stem}.toml"));
+        let common = ["--n", n, "--seed", "5", "--out"];
+        ok(&[&["prepare", arg(&file)][..], &common, &[arg(&by_file)]].concat());
+        ok(&[
+            &["prepare", "--state", state][..],
+            &common,
+            &[arg(&by_state)],
+        ]
+        .concat());
+        let snapshot = format!("{stem}-5.isnap");
+        let info = |d: &Path| json(&ok(&["info", "--json", arg(&d.join(&snapshot))]));
+        let (a, b) = (info(&by_file), info(&by_state));
+        for key in ["n", "contacts", "box", "phi", "material"] {
+            assert_eq!(a[key], b[key], "state {state}: {key}");
+        }
+        assert_eq!(
+            cache_files(&by_file),
+            cache_files(&by_state),
+            "state {state}: same cache files, same bytes"
+        );
     }
-    let bytes = |d: &std::path::Path| {
-        let mut files: Vec<_> = fs::read_dir(d.join("cache"))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .collect();
-        files.sort();
-        files
-            .iter()
-            .map(|f| (f.file_name().unwrap().to_owned(), fs::read(f).unwrap()))
-            .collect::<Vec<_>>()
-    };
-    assert_eq!(
-        bytes(&by_file),
-        bytes(&by_state),
-        "same cache files, same bytes"
-    );
+}
+
+/// The names and bytes of the files in `dir/cache`, sorted by name.
+fn cache_files(dir: &Path) -> Vec<(std::ffi::OsString, Vec<u8>)> {
+    let mut files: Vec<_> = fs::read_dir(dir.join("cache"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| (f.file_name().unwrap().to_owned(), fs::read(f).unwrap()))
+        .collect()
 }
 
 #[test]
@@ -82,7 +97,7 @@ fn the_cache_is_reused_fresh_ignores_it_and_a_corrupt_entry_is_rebuilt() {
         "{}",
         first.stderr
     );
-    let info = || crate::common::json(&ok(&["info", "--json", arg(&dir.join("A-9.isnap"))]));
+    let info = || json(&ok(&["info", "--json", arg(&dir.join("A-9.isnap"))]));
     let before = info();
     let again = prepare_a(9, &dir, &[]);
     assert!(
