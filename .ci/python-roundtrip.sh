@@ -14,7 +14,7 @@ mkdir -p "$work"
 if [ ! -x "$venv/bin/python" ]; then
     if ! python3 -m venv "$venv" 2>/dev/null; then
         rm -rf "$venv"
-        apt-get install -y python3-venv >/dev/null
+        apt-get update -qq && apt-get install -y -qq python3-venv >/dev/null
         python3 -m venv "$venv"
     fi
 fi

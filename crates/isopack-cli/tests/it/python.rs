@@ -1,6 +1,7 @@
-//! Our GSD file read by Python's `gsd` package, when the virtual
-//! environment of `.ci/python-roundtrip.sh` exists (that script is the
-//! full check, run by CI); skipped with a message otherwise.
+//! Our GSD file read by Python's `gsd` package in the virtual environment
+//! of `.ci/python-roundtrip.sh` (that script is the full check; `.ci/run`
+//! runs it first). Without the environment the test fails in CI (`CI` set)
+//! and is skipped with a message elsewhere.
 
 use std::path::Path;
 use std::process::Command;
@@ -12,10 +13,12 @@ fn python_gsd_reads_our_file() {
     let python =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/python-roundtrip/venv/bin/python");
     if !python.exists() {
-        eprintln!(
-            "skipped: no Python environment at {} (run .ci/python-roundtrip.sh to make it)",
+        let missing = format!(
+            "no Python environment at {} (.ci/python-roundtrip.sh makes it)",
             python.display()
         );
+        assert!(std::env::var_os("CI").is_none(), "in CI: {missing}");
+        eprintln!("skipped: {missing}");
         return;
     }
     let dir = scratch("python_gsd");
