@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use isopack_analysis::{analyse, Analysis, AnalysisParams, Column, StateResult};
+use isopack_analysis::{analyse, Analysis, AnalysisParams, Column, RigiditySummary, StateResult};
 use isopack_core::Packing;
 use isopack_structure::{bond_order, BondOrder, BondOrderParams};
 use serde_json::{json, Map, Value};
@@ -113,11 +113,13 @@ fn to_json(path: &Path, m: &Measured) -> Value {
     Value::Object(object)
 }
 
+/// `v` with `digits` decimals, or a dash when it is undefined.
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".to_string(), |v| format!("{v:.digits$}"))
+}
+
 fn to_text(path: &Path, m: &Measured) -> String {
-    let a = &m.analysis;
-    let x = &a.metrics;
-    let opt =
-        |v: Option<f64>, digits: usize| v.map_or("—".to_string(), |v| format!("{v:.digits$}"));
+    let x = &m.analysis.metrics;
     let distribution: Vec<String> = x
         .contact_distribution
         .iter()
@@ -125,20 +127,38 @@ fn to_text(path: &Path, m: &Measured) -> String {
         .filter(|(_, f)| **f > 0.0)
         .map(|(i, f)| format!("x{i} = {:.2}%", 100.0 * f))
         .collect();
+    let by_valence: Vec<String> = x
+        .by_valence
+        .iter()
+        .filter(|v| v.forces.contacts > 0)
+        .map(|v| {
+            let f = &v.forces;
+            format!(
+                "c = {}: X1 = {}, M1 = {}, M2 = {} ({} contacts)",
+                v.valence,
+                opt(f.x1, 3),
+                opt(f.m1, 3),
+                opt(f.m2, 3),
+                f.contacts
+            )
+        })
+        .collect();
     let s = &m.mechanics;
-    let mut out = format!(
+    format!(
         "{}: n = {}, Φ = {:.5}\n\
-         backbone: {} rattlers (x0 = {:.2}%), x2 = {:.2}%, z = {:.4}, z* = {}\n\
+         backbone: {} rattler(s) (x0 = {:.2}%), x2 = {:.2}%, z = {:.4}, z* = {}\n\
          contacts per bead: {}\n\
          normal forces: ⟨N⟩ = {} a²P, Z(2) = {}, Z(5/3) = {}\n\
          friction mobilisation: X1 = {}, M1 = {}, M2 = {}\n\
+         contacts of beads of valence c: {}\n\
          stress: P = {:.6}, σ = diag({:.6}, {:.6}, {:.6}), largest stress error {:.1e}\n\
          residuals (backbone): max net force {:.1e} a²P, max net moment {:.1e} a³P\n\
-         order (dc = {ORDER_CUTOFF} a): Q6 = {:.4}, crystalline fraction {:.4}\n",
+         order (dc = {ORDER_CUTOFF} a): Q6 = {:.4}, crystalline fraction {:.4}\n\
+         {}",
         path.display(),
         m.packing.n(),
         x.solid_fraction,
-        a.backbone.rattlers.len(),
+        m.analysis.backbone.rattlers.len(),
         100.0 * x.x0,
         100.0 * x.x2,
         x.z,
@@ -150,6 +170,11 @@ fn to_text(path: &Path, m: &Measured) -> String {
         opt(x.forces.x1, 4),
         opt(x.forces.m1, 4),
         opt(x.forces.m2, 4),
+        if by_valence.is_empty() {
+            "—".to_string()
+        } else {
+            by_valence.join("; ")
+        },
         s.pressure,
         s.stress[0][0],
         s.stress[1][1],
@@ -159,13 +184,18 @@ fn to_text(path: &Path, m: &Measured) -> String {
         s.max_moment,
         m.order.global_q6,
         m.order.crystalline_fraction,
-    );
-    out.push_str(&match &a.rigidity {
-        None => "rigidity: not checked".to_string(),
+        rigidity_text(m.analysis.rigidity.as_ref()),
+    )
+}
+
+fn rigidity_text(rigidity: Option<&RigiditySummary>) -> String {
+    let count = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
+    match rigidity {
+        None => "rigidity: not checked (--no-rigidity)".to_string(),
         Some(r) if r.rigid => format!(
             "rigidity: rigid; k = {}, h = {}, h/N*_f = {}, z0 = {}",
-            r.k.map_or("—".into(), |v| v.to_string()),
-            r.h.map_or("—".into(), |v| v.to_string()),
+            count(r.k),
+            count(r.h),
             opt(r.h_per_dof, 4),
             opt(r.z0, 4)
         ),
@@ -174,6 +204,5 @@ fn to_text(path: &Path, m: &Measured) -> String {
             r.failing_bead
                 .map_or(String::new(), |b| format!(" (failing pivot at bead {b})"))
         ),
-    });
-    out
+    }
 }
