@@ -59,15 +59,16 @@ pub struct Loaded {
     pub format: &'static str,
 }
 
-/// Reads `path` as a snapshot (by its magic bytes) or a LAMMPS text dump
-/// (a file that starts with `ITEM:`).
+/// Reads `path` as a snapshot (by its magic bytes or its `.isnap` name,
+/// so that a damaged snapshot gets the snapshot reader's diagnosis) or a
+/// LAMMPS text dump (a file that starts with `ITEM:`).
 pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
     let mut head = [0u8; 8];
     let read = File::open(path)
         .and_then(|mut f| f.read(&mut head))
         .with_context(|| format!("cannot read `{}`", path.display()))?;
     let head = &head[..read];
-    if head == MAGIC {
+    if head == MAGIC || path.extension().is_some_and(|e| e == "isnap") {
         refuse_dump_options(path, args)?;
         let snapshot = read_snapshot(path)?;
         return Ok(Loaded {

@@ -27,6 +27,9 @@ pub struct TableArgs {
     /// Skip the rigidity check (no h/N*_f, z0 columns).
     #[arg(long)]
     pub no_rigidity: bool,
+    /// Only the snapshots of this many beads (a folder may hold several sizes).
+    #[arg(long)]
+    pub n: Option<usize>,
 }
 
 /// Runs `isopack table`.
@@ -39,6 +42,9 @@ pub fn run(args: &TableArgs) -> anyhow::Result<()> {
     let mut sizes = Vec::new();
     for file in &files {
         let snapshot = read_snapshot(file)?;
+        if args.n.is_some_and(|n| n != snapshot.packing.n()) {
+            continue;
+        }
         let state = snapshot.provenance.procedure.clone();
         seeds.push(snapshot.provenance.seed);
         sizes.push(snapshot.packing.n());
@@ -49,11 +55,17 @@ pub fn run(args: &TableArgs) -> anyhow::Result<()> {
     }
     sizes.sort_unstable();
     sizes.dedup();
-    if let [small, .., large] = sizes[..] {
-        bail!(
-            "`{}` holds packings of {small} to {large} beads: tabulate one size at a time",
+    match sizes[..] {
+        [] => bail!(
+            "no snapshot of {} beads in `{}`",
+            args.n.unwrap_or(0),
             args.dir.display()
-        );
+        ),
+        [_] => {}
+        [small, .., large] => bail!(
+            "`{}` holds packings of {small} to {large} beads: choose one size with --n",
+            args.dir.display()
+        ),
     }
     seeds.sort_unstable();
     seeds.dedup();

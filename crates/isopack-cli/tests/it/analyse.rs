@@ -192,6 +192,64 @@ fn table_tabulates_a_folder_of_snapshots() {
     let one = json(&ok(&["analyse", "--json", arg(small_a())]));
     assert_eq!(table["states"]["A"]["phi"]["mean"], one["phi"]);
     assert_eq!(table["n"], 32);
+}
+
+#[test]
+fn table_bad_folders_are_named() {
     let empty = scratch("table_empty");
     fails_with(&["table", arg(&empty)], "no snapshots (*.isnap) in `");
+    fails_with(
+        &["table", arg(&empty.join("absent"))],
+        "cannot read folder `",
+    );
+    // Two sizes: refused, unless --n picks one.
+    let mixed = scratch("table_mixed");
+    std::fs::copy(small_a(), mixed.join("A-3.isnap")).unwrap();
+    fixture_snapshot(&mixed);
+    let big = scratch("table_mixed_108");
+    ok(&[
+        "prepare",
+        "--state",
+        "A",
+        "--n",
+        "108",
+        "--seed",
+        "1",
+        "--out",
+        arg(&big),
+    ]);
+    std::fs::copy(big.join("A-1.isnap"), mixed.join("A-1.isnap")).unwrap();
+    fails_with(
+        &["table", "--no-rigidity", arg(&mixed)],
+        "holds packings of 32 to 108 beads: choose one size with --n",
+    );
+    let only = json(&ok(&[
+        "table",
+        "--json",
+        "--no-rigidity",
+        "--n",
+        "108",
+        arg(&mixed),
+    ]));
+    assert_eq!(only["n"], 108);
+    assert_eq!(only["samples"], 1);
+    let both = json(&ok(&[
+        "table",
+        "--json",
+        "--no-rigidity",
+        "--n",
+        "32",
+        arg(&mixed),
+    ]));
+    assert_eq!(both["samples"], 1, "A-3 and fcc: one sample per state");
+    assert!(both["states"]["fcc"].is_object(), "{both}");
+    fails_with(
+        &["table", "--n", "500", arg(&mixed)],
+        "no snapshot of 500 beads in `",
+    );
+    // A corrupt snapshot among them is named.
+    let mut bytes = std::fs::read(small_a()).unwrap();
+    bytes[100] ^= 0x01;
+    std::fs::write(mixed.join("B-1.isnap"), bytes).unwrap();
+    fails_with(&["table", "--n", "32", arg(&mixed)], "B-1.isnap");
 }

@@ -2,6 +2,7 @@
 //! and bad input with the message each gets (never a panic).
 
 mod analyse;
+mod bad_input;
 mod common;
 mod export;
 mod info;
