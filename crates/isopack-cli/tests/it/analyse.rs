@@ -124,6 +124,75 @@ fn a_hand_written_lammps_packing_gives_the_hand_computed_values() {
     assert!((j["mechanics"]["max_force"].as_f64().unwrap() - n).abs() < 1e-8);
 }
 
+/// `text` (a dump) with the box bounds times `length` and, in each row,
+/// columns `from..to` (0-based) times `factor`.
+fn scaled(text: &str, length: f64, (from, to): (usize, usize), factor: f64) -> String {
+    let mut section = "";
+    let mut out = String::new();
+    for line in text.lines() {
+        if let Some(item) = line.strip_prefix("ITEM: ") {
+            section = item.split_whitespace().next().unwrap_or("");
+            out.push_str(line);
+        } else {
+            let scale = |k: usize, v: &str| {
+                let x: f64 = v.parse().unwrap();
+                match section {
+                    "BOX" => x * length,
+                    "ATOMS" | "ENTRIES" if (from..to).contains(&k) => x * factor,
+                    _ => x,
+                }
+            };
+            let fields: Vec<String> = line
+                .split_whitespace()
+                .enumerate()
+                .map(|(k, v)| match section {
+                    "BOX" | "ATOMS" | "ENTRIES" => scale(k, v).to_string(),
+                    _ => v.to_string(),
+                })
+                .collect();
+            out.push_str(&fields.join(" "));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The fixture in the units a LAMMPS user might have: lengths in mm with
+/// beads of 2 mm (a = 2), forces in N at P = 1e3 N/mm² (P a² = 4000 N),
+/// contact columns mapped by name; `--pressure 1e3` gives the reduced
+/// packing back.
+#[test]
+fn a_dump_in_other_units_measures_the_same_with_its_pressure() {
+    let dir = scratch("analyse_units");
+    let read = |name: &str| std::fs::read_to_string(fixture(name)).unwrap();
+    let dump = dir.join("mm.dump");
+    let pairs = dir.join("mm.contacts.dump");
+    // Columns id type x y z radius: x, y, z, radius are lengths.
+    std::fs::write(&dump, scaled(&read("fcc.dump"), 2.0, (2, 6), 2.0)).unwrap();
+    std::fs::write(&pairs, scaled(&read("fcc.pairs.dump"), 2.0, (2, 5), 4000.0)).unwrap();
+    let theirs = json(&ok(&[
+        "analyse",
+        arg(&dump),
+        "--contact-columns",
+        "i=c_pair[1],j=c_pair[2],fx=c_force[1],fy=c_force[2],fz=c_force[3]",
+        "--kappa",
+        "39000",
+        "--mu",
+        "0",
+        "--pressure",
+        "1e3",
+        "--json",
+    ]));
+    let reduced = analyse_fixture(&[]);
+    for key in ["phi", "z_star", "x0", "x2", "Z2", "pressure"] {
+        let (a, b) = (
+            reduced[key].as_f64().unwrap(),
+            theirs[key].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-12, "{key}: reduced {a}, in mm and N {b}");
+    }
+}
+
 #[test]
 fn the_lammps_packing_measures_as_the_same_packing_in_isopack() {
     let dir = scratch("analyse_same");
