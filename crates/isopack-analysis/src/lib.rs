@@ -18,6 +18,21 @@
 //!   run that made it (version, git revision and dirty flag, host, UTC time,
 //!   command line, seeds, engine revision).
 //!
+//! ```
+//! use isopack_analysis::{analyse, AnalysisParams};
+//! use isopack_core::{Friction, Material};
+//! use isopack_rigidity::{diluted_fcc, DilutedFcc};
+//!
+//! // A compressed FCC crystal of 32 beads: no rattler, z* = 12, rigid.
+//! let glass = Material::from_kappa(39_000.0, 0.3, Friction::Coulomb(0.3), 0.98).unwrap();
+//! let spec = DilutedFcc { k: 2, target_z: 12.0, min_contacts: 12, jitter: 0.0, seed: 1 };
+//! let packing = diluted_fcc(&spec, glass).unwrap();
+//! let analysis = analyse(&packing, &AnalysisParams::default()).unwrap();
+//! assert_eq!(analysis.metrics.x0, 0.0);
+//! assert_eq!(analysis.metrics.z_star, Some(12.0));
+//! assert!(analysis.rigidity.unwrap().rigid);
+//! ```
+//!
 //! What it does not: no preparation (isopack-prep), no file access and no
 //! printing (callers write the strings and values it returns). The one
 //! outside call is [`RunProvenance::capture`], which asks `git` for the

@@ -29,6 +29,31 @@
 //! The elastic energy of a contact (eq. A1, with the prefactor that makes it
 //! the integral of eq. 1) is `w = (2/15) Ẽ√a h^{5/2} + T²/(2 K_T)`.
 //!
+//! ```
+//! use isopack_contact::{ContactHistory, ContactKinematics, HertzMindlin};
+//! use isopack_core::{DVec3, Friction, Material};
+//!
+//! let glass = Material::from_kappa(39_000.0, 0.3, Friction::Coulomb(0.3), 0.98).unwrap();
+//! let law = HertzMindlin::new(&glass);
+//! // The deflection that carries N = 1 a²P, and N = (Ẽ√a/3) h^{3/2} back.
+//! let h = law.overlap_for_force(1.0);
+//! assert!((law.normal_force(h) - 1.0).abs() < 1e-12);
+//! assert!((law.normal_force(h) - glass.e_tilde() / 3.0 * h.powf(1.5)).abs() < 1e-12);
+//! // A new contact at that deflection, at rest, slid sideways by far more
+//! // than µN/K_T: the tangential force stops at the Coulomb limit µN.
+//! let mut history = ContactHistory::new(DVec3::X);
+//! let step = ContactKinematics {
+//!     normal: DVec3::X,
+//!     overlap: h,
+//!     overlap_rate: 0.0,
+//!     slip: DVec3::new(0.0, 1e-3, 0.0),
+//!     pivot_angle: 0.0,
+//! };
+//! let force = law.update(&step, &mut history);
+//! assert!(force.sliding);
+//! assert!((force.tangential.length() - 0.3 * force.elastic_normal).abs() < 1e-12);
+//! ```
+//!
 //! What it does not: it knows nothing of bead storage, neighbour lists or
 //! time integration; the caller computes the kinematics.
 

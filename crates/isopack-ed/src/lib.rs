@@ -30,6 +30,19 @@
 //! collides at once if it approaches, never if it recedes (Donev, Torquato &
 //! Stillinger, J. Comput. Phys. 202 (2005) 737).
 //!
+//! ```
+//! use isopack_ed::{HardSpheres, Thermal};
+//!
+//! // 32 hard spheres from FCC at Φ = 0.45, kT = 1: elastic collisions
+//! // conserve the kinetic energy and the (zero) total momentum.
+//! let mut gas = HardSpheres::fcc(2, 0.45, Thermal { temperature: 1.0, seed: 7 }).unwrap();
+//! let energy = gas.kinetic_energy();
+//! let report = gas.run_collisions_per_bead(20.0).unwrap();
+//! assert!(report.collisions >= 320);
+//! assert!((gas.kinetic_energy() - energy).abs() < 1e-10 * energy);
+//! assert!(gas.momentum().length() < 1e-10);
+//! ```
+//!
 //! What it does not: no soft contacts, friction or rotation (that is
 //! `isopack-md`), no polydispersity, no deforming cell, no file access.
 //! Bead mass is 1; lengths are in the units of the cell given.

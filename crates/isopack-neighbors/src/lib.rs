@@ -25,6 +25,21 @@
 //! within `cutoff + skin`), so the carry takes time linear in the number of
 //! contacts. Within a row the pairs are in search order, not sorted by `j`.
 //!
+//! ```
+//! use isopack_core::fcc;
+//! use isopack_neighbors::VerletList;
+//!
+//! // FCC at Φ = 0.70 (neighbours 1.019 a apart, the next shell at 1.44 a):
+//! // within cutoff + skin = 1.1 a each bead has its 12 neighbours, so the
+//! // half list holds 12n/2 pairs, each once with i < j.
+//! let (cell, s) = fcc(3, 1.0, 0.70).unwrap();
+//! let mut list = VerletList::new(1.0, 0.1).unwrap();
+//! list.build(&cell, &s).unwrap();
+//! assert_eq!(list.pairs().len(), 6 * s.len());
+//! assert!(list.pairs().iter().all(|p| p.i < p.j));
+//! assert!(list.is_valid(&cell, &s));
+//! ```
+//!
 //! What it does not: no forces, no contact history, no integration, no
 //! files. It owns no paper equation; it serves the pair sums of eqs. 6–8
 //! (Sec. II B) with the `r = L·s` coordinates of that section.

@@ -29,6 +29,23 @@
 //! point sits at half the centre distance from each centre (the paper's
 //! R n_ij up to h/2), which makes rigid rotations exact mechanisms.
 //!
+//! ```
+//! use isopack_core::{Friction, Material};
+//! use isopack_rigidity::{diluted_fcc, CheckParams, DilutedFcc, Network, RigidityChecker};
+//!
+//! // 32 frictional beads of a compressed FCC crystal, 12 contacts each.
+//! let glass = Material::from_kappa(39_000.0, 0.3, Friction::Coulomb(0.3), 0.98).unwrap();
+//! let spec = DilutedFcc { k: 2, target_z: 12.0, min_contacts: 12, jitter: 0.0, seed: 1 };
+//! let packing = diluted_fcc(&spec, glass).unwrap();
+//! let net = Network::backbone(&packing, &vec![true; packing.n()]).unwrap();
+//! let report = RigidityChecker::new(CheckParams::default()).unwrap().check(&net).unwrap();
+//! assert!(report.is_rigid());
+//! // Eq. 19: h = 3Nc + k − Nf, with Nf = 6n + 3 (beads and strains), k = 3
+//! // (the global translations): 3·192 + 3 − 195 = 384.
+//! assert_eq!(report.mechanisms(), Some(3));
+//! assert_eq!(report.self_stresses(), Some(384));
+//! ```
+//!
 //! What it does not: no rattler detection (take a mask from
 //! `isopack-structure`), no dynamics, no I/O. K is the elastic (13) form:
 //! sliding contacts' non-diagonal blocks (paper III) are not modelled.
