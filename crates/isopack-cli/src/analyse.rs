@@ -184,20 +184,29 @@ fn to_text(path: &Path, m: &Measured) -> String {
         s.max_moment,
         m.order.global_q6,
         m.order.crystalline_fraction,
-        rigidity_text(m.analysis.rigidity.as_ref()),
+        rigidity_text(
+            m.analysis.rigidity.as_ref(),
+            m.packing.material.friction().is_frictional()
+        ),
     )
 }
 
-fn rigidity_text(rigidity: Option<&RigiditySummary>) -> String {
+/// The rigidity line; z0 only with friction (eq. 35 counts 3 equations
+/// per contact, the frictional model's).
+fn rigidity_text(rigidity: Option<&RigiditySummary>, frictional: bool) -> String {
     let count = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
     match rigidity {
         None => "rigidity: not checked (--no-rigidity)".to_string(),
         Some(r) if r.rigid => format!(
-            "rigidity: rigid; k = {}, h = {}, h/N*_f = {}, z0 = {}",
+            "rigidity: rigid; k = {}, h = {}, h/N*_f = {}{}",
             count(r.k),
             count(r.h),
             opt(r.h_per_dof, 4),
-            opt(r.z0, 4)
+            if frictional {
+                format!(", z0 = {}", opt(r.z0, 4))
+            } else {
+                String::new()
+            }
         ),
         Some(r) => format!(
             "rigidity: FLOPPY{}",

@@ -220,6 +220,8 @@ fn text_report_and_several_packings() {
     ] {
         assert!(text.contains(needle), "no `{needle}` in\n{text}");
     }
+    // Eq. 35's z0 counts frictional contacts: not shown for state A.
+    assert!(!text.contains("z0 ="), "{text}");
     let two = json(&ok(&[
         "analyse",
         "--json",
