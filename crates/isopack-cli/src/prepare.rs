@@ -89,7 +89,7 @@ pub fn run(args: &PrepareArgs) -> anyhow::Result<()> {
         seeds
             .par_iter()
             .map(|&seed| {
-                let line = progress.line(format!("{}-{seed}", procedure.name), n);
+                let line = progress.line(format!("{}-{seed}", procedure.name), n, &procedure);
                 let (packing, records) = pipeline
                     .run(&procedure, seed, &mut |e| line.event(&e))
                     .with_context(|| format!("procedure {}, seed {seed}", procedure.name))?;

@@ -93,7 +93,7 @@ fn the_cache_is_reused_fresh_ignores_it_and_a_corrupt_entry_is_rebuilt() {
     let dir = scratch("prepare_cache");
     let first = prepare_a(9, &dir, &[]);
     assert!(
-        first.stderr.contains("compress: running"),
+        first.stderr.contains("compress (step 2 of 2): running"),
         "{}",
         first.stderr
     );
@@ -101,13 +101,13 @@ fn the_cache_is_reused_fresh_ignores_it_and_a_corrupt_entry_is_rebuilt() {
     let before = info();
     let again = prepare_a(9, &dir, &[]);
     assert!(
-        again.stderr.contains("compress: read from the cache"),
+        again.stderr.contains("compress (step 2 of 2): read from the cache"),
         "{}",
         again.stderr
     );
     let fresh = prepare_a(9, &dir, &["--fresh"]);
     assert!(
-        fresh.stderr.contains("compress: running"),
+        fresh.stderr.contains("compress (step 2 of 2): running"),
         "{}",
         fresh.stderr
     );
@@ -139,7 +139,7 @@ fn the_cache_is_reused_fresh_ignores_it_and_a_corrupt_entry_is_rebuilt() {
         rebuilt.stderr
     );
     assert!(
-        rebuilt.stderr.contains("compress: running"),
+        rebuilt.stderr.contains("compress (step 2 of 2): running"),
         "{}",
         rebuilt.stderr
     );
