@@ -46,7 +46,17 @@ pub fn fails_with(args: &[&str], needle: &str) -> Run {
         "isopack {args:?}: exit code {}:\n{}",
         run.code, run.stderr
     );
-    assert!(run.stderr.starts_with("error: "), "{}", run.stderr);
+    // Progress lines (`[label] ...`) may come first; then the error.
+    let report = run
+        .stderr
+        .lines()
+        .skip_while(|l| l.starts_with('['))
+        .collect::<Vec<_>>();
+    assert!(
+        report.first().is_some_and(|l| l.starts_with("error: ")),
+        "{}",
+        run.stderr
+    );
     assert!(
         run.stderr.contains(needle),
         "isopack {args:?}:\n  stderr {}\n  wanted {needle}",

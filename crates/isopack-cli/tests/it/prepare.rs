@@ -101,7 +101,9 @@ fn the_cache_is_reused_fresh_ignores_it_and_a_corrupt_entry_is_rebuilt() {
     let before = info();
     let again = prepare_a(9, &dir, &[]);
     assert!(
-        again.stderr.contains("compress (step 2 of 2): read from the cache"),
+        again
+            .stderr
+            .contains("compress (step 2 of 2): read from the cache"),
         "{}",
         again.stderr
     );
@@ -184,6 +186,25 @@ fn bad_input_is_named() {
     let broken = dir.join("broken.toml");
     fs::write(&broken, "name = \"A\"\n[[steps]]\n[steps.Melt]\nn = 32\n").unwrap();
     fails_with(&["prepare", arg(&broken), "--out", out], "broken.toml`");
+    // A compression with nothing to compress, and a dilation below 1.
+    let body = text.split_once("[[steps]]\n\n[steps.Compress]").unwrap().1;
+    let first = dir.join("compress_first.toml");
+    fs::write(
+        &first,
+        format!("name = \"X\"\n[[steps]]\n\n[steps.Compress]{body}"),
+    )
+    .unwrap();
+    fails_with(
+        &["prepare", arg(&first), "--out", out],
+        "step 0 `compress` needs an input packing but comes first",
+    );
+    let c = fs::read_to_string(procedures_dir().join("C.toml")).unwrap();
+    let shrink = dir.join("shrink.toml");
+    fs::write(&shrink, c.replace("dilation = 1.005", "dilation = 0.5")).unwrap();
+    fails_with(
+        &["prepare", arg(&shrink), "--n", "32", "--out", out],
+        "invalid parameter `dilation` = 0.5",
+    );
     // clap's own usage errors: exit code 2, no panic.
     assert_eq!(isopack(&["prepare", "--out", out]).code, 2);
 }
