@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 use isopack_core::Packing;
 use isopack_io::Provenance;
+use isopack_prep::StepRecord;
 use serde_json::{json, Value};
 
 use crate::load::{load, DumpArgs};
@@ -104,16 +105,45 @@ fn provenance_json(p: &Provenance) -> Value {
 fn provenance_text(p: &Provenance) -> String {
     let optional = |v: &Option<String>| v.clone().unwrap_or_else(|| "not recorded".into());
     format!(
-        "made by: procedure {}, step {}, seed {}\nparameters: {}\nisopack version: {}\ngit revision: {}\nparent step key: {}\ncreated: {}",
+        "made by: procedure {}, step {}, seed {}\n{}\nisopack version: {}\ngit revision: {}\nparent step key: {}\ncreated: {}",
         p.procedure,
         p.step,
         p.seed,
-        p.parameters,
+        steps_text(p),
         p.isopack_version,
         optional(&p.git_revision),
         optional(&p.parent),
         optional(&p.created_unix_s.map(utc)),
     )
+}
+
+/// The steps that made a snapshot of `isopack prepare`, one line each in
+/// words (`1. gas [key 041cfeb5aed11bd3]: melted after ...`); other
+/// parameters as their JSON.
+fn steps_text(p: &Provenance) -> String {
+    let steps = p
+        .parameters_json()
+        .ok()
+        .and_then(|v| serde_json::from_value::<Vec<StepRecord>>(v["steps"].clone()).ok());
+    match steps {
+        Some(steps) if !steps.is_empty() => {
+            let lines: Vec<String> = steps
+                .iter()
+                .enumerate()
+                .map(|(k, r)| {
+                    format!(
+                        "  {}. {} [key {}]: {}",
+                        k + 1,
+                        r.step.name(),
+                        r.key,
+                        r.outcome
+                    )
+                })
+                .collect();
+            format!("steps:\n{}", lines.join("\n"))
+        }
+        _ => format!("parameters: {}", p.parameters),
+    }
 }
 
 /// RFC 3339 UTC time of a Unix time in seconds.

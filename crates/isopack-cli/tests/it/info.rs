@@ -14,6 +14,11 @@ fn snapshot_info_shows_contents_and_provenance() {
         text.contains("made by: procedure A, step compress, seed 3"),
         "{text}"
     );
+    // The steps in words, not the parameters' JSON.
+    assert!(text.contains("\n  1. gas [key "), "{text}");
+    assert!(text.contains("\n  2. compress [key "), "{text}");
+    assert!(text.contains("equilibrium after "), "{text}");
+    assert!(!text.contains("{\""), "{text}");
     let j = json(&ok(&["info", "--json", arg(small_a())]));
     assert_eq!(j["n"], 32);
     let l = j["box"].as_array().unwrap();
