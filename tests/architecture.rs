@@ -58,6 +58,19 @@ fn allowed(krate: &str) -> &'static [&'static str] {
             "isopack-structure",
             "isopack-rigidity",
         ],
+        // The binary, like xtask and the facade, may use any crate.
+        "isopack-cli" => &[
+            "isopack-core",
+            "isopack-contact",
+            "isopack-neighbors",
+            "isopack-ed",
+            "isopack-io",
+            "isopack-structure",
+            "isopack-md",
+            "isopack-rigidity",
+            "isopack-prep",
+            "isopack-analysis",
+        ],
         other => panic!("crate {other} is not in the architecture's DAG: add it to docs/ARCHITECTURE.md and here"),
     }
 }
