@@ -3,9 +3,8 @@
 
 use isopack_core::{fcc_edge_cells, Beads, Friction, Material, Packing, ParamError};
 use isopack_ed::{EdError, EdState, HardSpheres, LsParams, MeltParams, Thermal};
-use isopack_md::{
-    in_spatial_order, CellControl, Equilibrium, Md, MdParams, RunOutcome, StressControl,
-};
+use isopack_md::{CellControl, Equilibrium, Md, MdParams, RunOutcome, StressControl};
+use isopack_neighbors::in_spatial_order;
 
 use crate::outcome::{Collisions, LsInterval};
 use crate::{dilate, lower_friction, Event, PrepError, Step, StepOutcome};

@@ -2,59 +2,38 @@
 
 mod kick;
 mod observables;
-
-use observables::SpinFreedom;
 mod setup;
 
 use std::sync::Arc;
 
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
-use isopack_core::{Cell, Material, Packing, ParamError};
+use isopack_core::{Cell, Material, Packing};
 use rayon::ThreadPool;
 
-use crate::contacts::ContactStore;
-use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport};
-use crate::forces::{evaluate_contacts, Accumulator, BeadView};
+use crate::contacts::{BeadView, ContactLoop};
+use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport, Stall};
 use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
 use isopack_neighbors::VerletList;
+use isopack_simd::Simd;
 use kick::{kick_spins, kick_velocities, VelocityKick};
-use setup::{bead_index, check_packing, mobility, thread_pool};
+use setup::{check_external_forces, check_packing, mobility, thread_pool};
 
-/// Watches a run for kinetic energy that the dynamics no longer removes
-/// ([`Equilibrium::stall_window`]).
-#[derive(Debug, Default)]
-struct Stall {
-    /// Time and kinetic energy per bead when the current window opened.
-    since: Option<(f64, f64)>,
-    quenches: u32,
-}
-
-impl Stall {
-    /// Whether to quench now: the window is over, the kinetic energy has
-    /// not halved in it, and the forces are balanced at this check (they
-    /// need not have been all along: the undamped motion itself can stir
-    /// them). A window whose energy halved, or a quench, opens a new one.
-    fn is_stalled(&mut self, criteria: &Equilibrium, obs: &Observation) -> bool {
-        let energy = obs.state.kinetic_energy_per_bead;
-        let (t0, e0) = *self.since.get_or_insert((obs.time, energy));
-        if obs.time - t0 < criteria.stall_window {
-            return false;
+/// The bead whose `speed` is largest, a NaN counting as the largest (the
+/// first such bead); 0 for no beads (an engine has at least two). When a
+/// kick finds a bead beyond its limit or not finite, this bead is one.
+fn fastest(v: &[DVec3], speed: impl Fn(DVec3) -> f64) -> usize {
+    let rank = |b: usize| {
+        let s = speed(v[b]);
+        if s.is_nan() {
+            f64::INFINITY
+        } else {
+            s
         }
-        let halved = energy <= 0.5 * e0;
-        if halved {
-            self.since = Some((obs.time, energy));
-            return false;
-        }
-        if !criteria.is_balanced(&obs.state) {
-            return false;
-        }
-        self.since = Some((obs.time, 0.0));
-        self.quenches += 1;
-        true
-    }
+    };
+    (1..v.len()).fold(0, |best, b| if rank(b) > rank(best) { b } else { best })
 }
 
 /// Moment of inertia of a solid sphere of mass m = 1 and diameter a = 1:
@@ -82,22 +61,17 @@ pub struct Md {
     /// 0 for frozen beads, 1 for mobile ones (multiplies every kick).
     mobility: Vec<f64>,
     neighbors: VerletList,
-    store: ContactStore,
-    /// One accumulator per chunk; after each evaluation `acc[0]` holds the
-    /// total force (contacts + external) and torque on each bead.
-    acc: Vec<Accumulator>,
+    /// Contact slots and histories; after each evaluation the total force
+    /// (contacts + external) and torque on each bead.
+    contacts: ContactLoop,
     /// Diagonal of Σ F_ij ⊗ r_ij of the last evaluation (total forces).
     virial: DVec3,
     step: u64,
     time: f64,
     /// Pool of the contact loop, when it runs on more than one thread.
     pool: Option<Arc<ThreadPool>>,
-    /// Diagnostics scratch: elastic net force and moment per bead.
-    scratch_force: Vec<DVec3>,
-    scratch_torque: Vec<DVec3>,
-    /// Diagnostics scratch: which part of each bead's spin its contacts
-    /// resist.
-    scratch_spin: Vec<SpinFreedom>,
+    /// Instruction level of the contact loop, the kicks and the list.
+    simd: Simd,
 }
 
 impl Md {
@@ -107,22 +81,16 @@ impl Md {
     /// Forces are evaluated at once, without advancing time (so a lower µ
     /// in `params` already caps the restored tangential forces). A
     /// `Packing` does not carry the cell rate L̇: a stress-controlled run
-    /// resumed from one starts with the cell at rest.
+    /// resumed from one starts with the cell at rest. The kernels run at
+    /// the level `ISOPACK_SIMD` forces, or the best the CPU has
+    /// ([`Simd::from_env`]: an unknown or unsupported level is
+    /// [`MdError::Simd`]).
     pub fn new(packing: Packing, params: MdParams) -> Result<Md, MdError> {
+        let simd = Simd::from_env()?;
         params.validate()?;
         let n = check_packing(&packing)?;
         let mobility = mobility(&params, n)?;
-        for f in &params.external_forces {
-            if f.bead as usize >= n {
-                return Err(bead_index("external_forces", f.bead, n));
-            }
-            if !f.force.is_finite() {
-                return Err(MdError::Packing(format!(
-                    "external force on bead {} is not finite",
-                    f.bead
-                )));
-            }
-        }
+        check_external_forces(&params.external_forces, n)?;
         let dt = params
             .time_step
             .resolve(&params.material, params.cell.reference_pressure())?;
@@ -147,8 +115,9 @@ impl Md {
             law: HertzMindlin::new(&params.material),
             neighbors: VerletList::new(1.0, params.skin)
                 .map_err(|source| MdError::Neighbors { step: 0, source })?,
-            acc: vec![Accumulator::default(); params.threads],
+            contacts: ContactLoop::new(params.threads),
             pool: thread_pool(params.threads)?,
+            simd,
             params,
             dt,
             cell,
@@ -159,15 +128,11 @@ impl Md {
             sdot,
             omega,
             mobility,
-            store: ContactStore::default(),
             virial: DVec3::ZERO,
             step: 0,
             time: 0.0,
-            scratch_force: vec![DVec3::ZERO; n],
-            scratch_torque: vec![DVec3::ZERO; n],
-            scratch_spin: vec![SpinFreedom::Free; n],
         };
-        md.store.stash_records(&contacts, 1.0);
+        md.contacts.stash_records(&contacts);
         md.relist()?;
         md.evaluate_forces(0.0)?;
         md.cell_accel = md.cell_acceleration(md.volume_stress_kinetic());
@@ -201,24 +166,7 @@ impl Md {
         max_time: f64,
         observer: &mut dyn FnMut(&Observation),
     ) -> Result<RunReport, MdError> {
-        ParamError::positive("check_interval", criteria.check_interval)?;
-        let positive = criteria.stall_window > 0.0;
-        if !positive {
-            return Err(ParamError {
-                field: "stall_window",
-                value: criteria.stall_window,
-                reason: "must be > 0 (infinity never quenches)",
-            }
-            .into());
-        }
-        if max_time.is_nan() || max_time < 0.0 {
-            return Err(ParamError {
-                field: "max_time",
-                value: max_time,
-                reason: "must be >= 0 (infinity runs until equilibrium)",
-            }
-            .into());
-        }
+        criteria.validate(max_time)?;
         let start = (self.step, self.time);
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
         let mut stall = Stall::default();
@@ -289,6 +237,18 @@ impl Md {
         self.cell_rate
     }
 
+    /// Runs the kernels (contact loop, kicks, neighbour list) at the level
+    /// `simd` from now on: every level gives the same bits.
+    pub fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
+        self.neighbors.set_simd(simd);
+    }
+
+    /// The instruction level of the kernels.
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
     /// The parameters in force.
     pub fn params(&self) -> &MdParams {
         &self.params
@@ -335,8 +295,8 @@ impl Md {
 
     /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
     /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
-    /// a displacement per step beyond half the skin, naming the first such
-    /// bead.
+    /// a displacement per step beyond half the skin, naming the fastest
+    /// bead (a non-finite one first).
     fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
         let l = self.cell.lengths();
         let limit = 0.5 * self.params.skin / self.dt;
@@ -345,23 +305,20 @@ impl Md {
             lengths: l,
             limit2: limit * limit,
         };
-        let acc = &self.acc[0];
-        let (kinetic, within) = kick_velocities(&kick, &mut self.sdot, &self.mobility, &acc.force);
+        let (force, torque) = (self.contacts.force(), self.contacts.torque());
+        let (kinetic, within) =
+            kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, force);
         if !within {
-            let speeding = |v: &DVec3| {
-                let within = (*v * l).length_squared() <= kick.limit2;
-                !within
-            };
-            let b = self.sdot.iter().position(speeding).unwrap_or_default();
+            let b = fastest(&self.sdot, |v| (v * l).length_squared());
             return Err(self.speed_error(b, self.sdot[b] * l));
         }
         if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            if !kick_spins(hi, &mut self.omega, &self.mobility, &acc.torque) {
-                let b = self.omega.iter().position(|w| !w.is_finite());
+            if !kick_spins(self.simd, hi, &mut self.omega, &self.mobility, torque) {
+                let b = fastest(&self.omega, DVec3::length_squared);
                 return Err(MdError::NonFinite {
                     step: self.step,
-                    bead: b.unwrap_or_default() as u32,
+                    bead: b as u32,
                 });
             }
         }
@@ -418,7 +375,7 @@ impl Md {
 
     /// Rebuilds the list, carrying the histories over.
     fn rebuild_neighbors(&mut self) -> Result<(), MdError> {
-        self.store.stash();
+        self.contacts.stash();
         self.relist()
     }
 
@@ -435,7 +392,7 @@ impl Md {
                 source,
             })?;
         let (pairs, rows) = (self.neighbors.pairs(), self.neighbors.row_offsets());
-        self.store.restore(pairs, rows, self.acc.len());
+        self.contacts.restore(pairs, rows);
         Ok(())
     }
 
@@ -450,30 +407,16 @@ impl Md {
             omega: &self.omega,
             dt,
         };
-        let (law, store, acc) = (&self.law, &mut self.store, &mut self.acc);
-        match &self.pool {
-            None => evaluate_contacts(law, &view, store, acc),
-            Some(pool) => pool.install(|| evaluate_contacts(law, &view, store, acc)),
+        let pool = self.pool.as_deref();
+        let totals = self.contacts.evaluate(self.simd, &self.law, &view, pool);
+        let force = self.contacts.force_mut();
+        for ExternalForce { bead, force: f } in &self.params.external_forces {
+            force[*bead as usize] += *f;
         }
-        let (first, rest) = self.acc.split_at_mut(1);
-        let total = &mut first[0];
-        for other in rest.iter() {
-            for (f, g) in total.force.iter_mut().zip(&other.force) {
-                *f += *g;
-            }
-            for (t, u) in total.torque.iter_mut().zip(&other.torque) {
-                *t += *u;
-            }
-            total.virial += other.virial;
-            total.deepest = total.deepest.max(other.deepest);
-        }
-        for ExternalForce { bead, force } in &self.params.external_forces {
-            total.force[*bead as usize] += *force;
-        }
-        self.virial = total.virial;
-        let overlap = total.deepest;
+        self.virial = totals.virial;
+        let overlap = totals.deepest;
         if overlap > self.params.max_overlap {
-            let (i, j) = self.store.deepest_pair();
+            let (i, j) = self.contacts.deepest_pair();
             return Err(MdError::Overlap {
                 step: self.step,
                 i,
@@ -496,68 +439,5 @@ impl Md {
         self.dynamics.map_or(DVec3::ZERO, |d| {
             d.acceleration(self.cell.lengths(), kinetic + self.virial)
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::EquilibriumState;
-
-    fn check(time: f64, max_force: f64, energy: f64) -> Observation {
-        Observation {
-            step: 0,
-            time,
-            solid_fraction: 0.6,
-            lengths: DVec3::ONE,
-            pressure_elastic: 1.0,
-            pressure_kinetic: 0.0,
-            contacts: 0,
-            inertia_number: 0.0,
-            state: EquilibriumState {
-                max_force,
-                max_moment: 0.0,
-                stress_error: 0.0,
-                kinetic_energy_per_bead: energy,
-            },
-        }
-    }
-
-    /// A kinetic energy that stays put is quenched at the first balanced
-    /// check after the window, even if some checks in between were not
-    /// balanced; one that halves within each window never is.
-    #[test]
-    fn only_a_stalled_energy_is_quenched() {
-        let criteria = Equilibrium {
-            stall_window: 10.0,
-            ..Equilibrium::paper()
-        };
-        let mut stall = Stall::default();
-        let quenched: Vec<f64> = (0..40)
-            .map(f64::from)
-            .filter(|&t| {
-                let force = if (t as u32).is_multiple_of(3) {
-                    1e-3
-                } else {
-                    1e-5
-                };
-                stall.is_stalled(&criteria, &check(t, force, 2e-7))
-            })
-            .collect();
-        // Checks at multiples of 3 are unbalanced. The window from 0 ends
-        // at 10 (balanced); after a quench, any energy counts as stalled:
-        // the next windows end at 20 (balanced) and at 30 (unbalanced, so
-        // the quench waits for 31).
-        assert_eq!(quenched, [10.0, 20.0, 31.0]);
-        assert_eq!(stall.quenches, 3);
-        let mut decaying = Stall::default();
-        for k in 0..100 {
-            let t = f64::from(k);
-            let energy = 1e-6 * (-t / 5.0).exp();
-            assert!(
-                !decaying.is_stalled(&criteria, &check(t, 1e-5, energy)),
-                "t = {t}"
-            );
-        }
     }
 }
