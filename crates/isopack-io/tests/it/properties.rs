@@ -16,7 +16,7 @@ fn finite() -> impl Strategy<Value = f64> {
 }
 
 /// A valid packing with values of every magnitude, and its provenance.
-fn snapshot() -> impl Strategy<Value = Snapshot> {
+pub fn snapshot() -> impl Strategy<Value = Snapshot> {
     (arbitrary::packing(finite().boxed()), any::<u64>()).prop_map(|(packing, seed)| {
         let provenance = Provenance::new("prop", "case", seed, &[seed]).expect("serialisable");
         Snapshot {
