@@ -2,10 +2,13 @@
 //! it to disk, rename it over the target. A crash leaves either the old file
 //! or the new one, never half of one.
 
+use std::collections::hash_map::RandomState;
 use std::fs::{self, File};
+use std::hash::{BuildHasher, Hasher};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
 
 use crate::IoError;
 
@@ -15,17 +18,20 @@ pub fn write_text(path: impl AsRef<Path>, text: &str) -> Result<(), IoError> {
     write_atomic(path.as_ref(), text.as_bytes())
 }
 
-/// Writes `bytes` to `path` atomically. On failure the temporary file is
-/// removed and `path` is left as it was.
+/// Writes `bytes` to `path` atomically. On failure (a full disk, a
+/// read-only folder) the temporary file is removed, `path` is left as it
+/// was, and the error names `path`.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     let tmp = temporary_path(path);
-    let result = write_synced(&tmp, bytes).and_then(|()| {
-        fs::rename(&tmp, path).map_err(|source| IoError::File {
-            op: "rename temporary file onto",
+    let fail = |op| {
+        move |source| IoError::File {
+            op,
             path: path.to_path_buf(),
             source,
-        })
-    });
+        }
+    };
+    let result = write_synced(&tmp, bytes, fail)
+        .and_then(|()| fs::rename(&tmp, path).map_err(fail("rename the temporary file onto")));
     match result {
         Ok(()) => {
             sync_parent(path);
@@ -39,30 +45,56 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     }
 }
 
-fn write_synced(tmp: &Path, bytes: &[u8]) -> Result<(), IoError> {
-    let fail = |op| {
-        move |source| IoError::File {
-            op,
-            path: tmp.to_path_buf(),
-            source,
-        }
-    };
-    let mut file = File::create(tmp).map_err(fail("create"))?;
-    file.write_all(bytes).map_err(fail("write"))?;
-    file.sync_all().map_err(fail("fsync"))
+fn write_synced<F, E>(tmp: &Path, bytes: &[u8], fail: F) -> Result<(), IoError>
+where
+    F: Fn(&'static str) -> E,
+    E: FnOnce(std::io::Error) -> IoError,
+{
+    let mut file = File::create(tmp).map_err(fail("create a temporary file for"))?;
+    file.write_all(bytes)
+        .map_err(fail("write the temporary file of"))?;
+    file.sync_all().map_err(fail("fsync the temporary file of"))
 }
 
-/// `dir/.name.tmp-<pid>-<k>`: same directory, so the rename never crosses
-/// file systems; hidden; unique per process and per call, so concurrent
-/// writers (threads or processes) never share a temporary file.
+/// `dir/.name.tmp-<host>-<pid>-<random>-<k>`: same directory, so the rename
+/// never crosses file systems; hidden; unique per host, process and call (the
+/// random part guards against equal pids on hosts with equal names sharing a
+/// network folder), so concurrent writers never share a temporary file.
 fn temporary_path(path: &Path) -> PathBuf {
     static CALLS: AtomicU64 = AtomicU64::new(0);
+    static TAG: OnceLock<String> = OnceLock::new();
+    let tag = TAG.get_or_init(|| {
+        // std's hasher keys are random per process: 64 random bits without a
+        // dependency.
+        let random = RandomState::new().build_hasher().finish();
+        format!("{}-{}-{random:016x}", host_name(), std::process::id())
+    });
     let k = CALLS.fetch_add(1, Ordering::Relaxed);
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}-{k}", std::process::id()))
+    path.with_file_name(format!(".{name}.tmp-{tag}-{k}"))
+}
+
+/// The host name (Linux: the kernel's; elsewhere `HOSTNAME`), reduced to
+/// file-name-safe characters; `host` when unknown.
+fn host_name() -> String {
+    let raw = fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_default();
+    let safe: String = raw
+        .trim()
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        .take(64)
+        .collect();
+    if safe.is_empty() {
+        "host".to_owned()
+    } else {
+        safe
+    }
 }
 
 /// Makes the rename durable. Some platforms cannot open a directory; the

@@ -32,6 +32,14 @@ pub enum PrepError {
         /// What failed.
         source: isopack_io::IoError,
     },
+    /// A cache file holds the output of another step than its name says.
+    #[error("cache file {path} records step key {key}, not the step it is named after")]
+    CacheRecord {
+        /// The file.
+        path: PathBuf,
+        /// Key recorded in the file.
+        key: String,
+    },
     /// A step record could not be encoded.
     #[error("step record: {0}")]
     Record(#[from] serde_json::Error),

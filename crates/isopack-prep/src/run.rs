@@ -29,6 +29,17 @@ pub enum Event<'a> {
         /// True when the result is already in the cache.
         cached: bool,
     },
+    /// The cache file of step `index` exists but cannot be used (damaged,
+    /// unreadable, or recording another step): it is ignored and the step is
+    /// run again, and the new result replaces it.
+    CacheDiscarded {
+        /// Index in the procedure.
+        index: usize,
+        /// The cache file.
+        path: &'a Path,
+        /// Why it was not used.
+        error: &'a PrepError,
+    },
     /// A periodic observation of an MD stage.
     Md(&'a Observation),
     /// Step `index` has finished and its result is stored.
@@ -126,19 +137,32 @@ impl Pipeline {
             let path = self
                 .cache_dir
                 .join(format!("{}-{key:016x}.snap", step.name()));
-            let cached = path.exists();
+            let key_hex = format!("{key:016x}");
+            let cached = path
+                .exists()
+                .then(|| read_cached(&path, step, &key_hex))
+                .and_then(|read| {
+                    read.map_err(|error| {
+                        events(Event::CacheDiscarded {
+                            index,
+                            path: &path,
+                            error: &error,
+                        })
+                    })
+                    .ok()
+                });
             events(Event::StepStarted {
                 index,
                 name: step.name(),
-                cached,
+                cached: cached.is_some(),
             });
-            let (out, record) = if cached {
-                read_cached(&path)?
+            let (out, record) = if let Some(found) = cached {
+                found
             } else {
                 let (out, outcome) = run_step(step, seed, packing.take(), events)?;
                 let record = StepRecord {
                     step: step.clone(),
-                    key: format!("{key:016x}"),
+                    key: key_hex,
                     outcome,
                 };
                 let mut provenance = Provenance::new(&procedure.name, step.name(), seed, &record)
@@ -203,9 +227,17 @@ fn cache_error(path: &Path, source: isopack_io::IoError) -> PrepError {
     }
 }
 
-fn read_cached(path: &Path) -> Result<(Packing, StepRecord), PrepError> {
+/// The cached output of `step` under key `key` (hex), refused when the file
+/// is damaged or records another step (a file copied or renamed by hand).
+fn read_cached(path: &Path, step: &Step, key: &str) -> Result<(Packing, StepRecord), PrepError> {
     let snapshot = read_snapshot(path).map_err(|e| cache_error(path, e))?;
     let record: StepRecord = serde_json::from_str(&snapshot.provenance.parameters)?;
+    if record.key != key || record.step != *step {
+        return Err(PrepError::CacheRecord {
+            path: path.to_path_buf(),
+            key: record.key,
+        });
+    }
     Ok((snapshot.packing, record))
 }
 

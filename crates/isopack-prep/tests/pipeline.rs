@@ -18,15 +18,29 @@ fn run(
     procedure: &Procedure,
     seed: u64,
 ) -> (isopack_core::Packing, Vec<bool>) {
-    let mut cached = Vec::new();
-    let (packing, _) = pipeline
-        .run(procedure, seed, &mut |e| {
-            if let Event::StepStarted { cached: c, .. } = e {
-                cached.push(c);
-            }
-        })
-        .expect("pipeline runs");
+    let (packing, cached, _) = run_with_events(pipeline, procedure, seed);
     (packing, cached)
+}
+
+/// Runs `procedure` and returns the packing, which steps came from the
+/// cache, and the messages of the discarded cache files.
+fn run_with_events(
+    pipeline: &Pipeline,
+    procedure: &Procedure,
+    seed: u64,
+) -> (isopack_core::Packing, Vec<bool>, Vec<String>) {
+    let mut cached = Vec::new();
+    let mut discarded = Vec::new();
+    let (packing, _) = pipeline
+        .run(procedure, seed, &mut |e| match e {
+            Event::StepStarted { cached: c, .. } => cached.push(c),
+            Event::CacheDiscarded { path, error, .. } => {
+                discarded.push(format!("{}: {error}", path.display()))
+            }
+            _ => {}
+        })
+        .expect("pipeline runs (a bad cache file is rebuilt, not fatal)");
+    (packing, cached, discarded)
 }
 
 #[test]
@@ -118,24 +132,53 @@ fn bad_procedures_are_refused_with_a_reason() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The cache files of `dir` whose names start with `prefix`.
+fn cache_files(dir: &std::path::Path, prefix: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+        .collect();
+    files.sort();
+    files
+}
+
+/// A damaged (bit flip), partial (truncated) or misnamed cache file is a
+/// cache miss with a warning naming the file and the problem; the step is
+/// rebuilt with the same bits and the file repaired.
 #[test]
-fn a_damaged_cache_file_is_an_error_naming_it() {
+fn a_bad_cache_file_is_a_warned_miss_and_is_rebuilt() {
     let dir = scratch("damaged");
     let pipeline = Pipeline::new(&dir);
     let procedure = Procedure::for_state(State::A, 32, 1.0).unwrap();
-    pipeline.run(&procedure, 3, &mut |_| {}).unwrap();
-    let gas = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("gas-"))
-        .unwrap();
-    let mut bytes = std::fs::read(&gas).unwrap();
-    let last = bytes.len() - 1;
-    bytes[last] ^= 0xff;
-    std::fs::write(&gas, bytes).unwrap();
-    let err = pipeline.run(&procedure, 3, &mut |_| {}).unwrap_err();
-    let msg = err.to_string();
-    assert!(msg.contains("gas-"), "{msg}");
-    assert!(msg.contains("checksum"), "{msg}");
+    let (reference, _) = pipeline.run(&procedure, 3, &mut |_| {}).unwrap();
+    let gas = cache_files(&dir, "gas-").pop().unwrap();
+    let compress = cache_files(&dir, "compress-").pop().unwrap();
+    let good_gas = std::fs::read(&gas).unwrap();
+    let good_compress = std::fs::read(&compress).unwrap();
+    let mut flipped = good_gas.clone();
+    let last = flipped.len() - 1;
+    flipped[last] ^= 0xff;
+    // Another sample's gas under this sample's name.
+    let other = Pipeline::new(dir.join("other"));
+    other.run(&procedure, 4, &mut |_| {}).unwrap();
+    let misnamed = std::fs::read(cache_files(&dir.join("other"), "gas-").pop().unwrap()).unwrap();
+    let cases = [
+        (flipped, "checksum"),
+        (good_gas[..good_gas.len() / 2].to_vec(), "truncated"),
+        (misnamed, "records step key"),
+    ];
+    for (bytes, problem) in cases {
+        std::fs::write(&gas, bytes).unwrap();
+        std::fs::remove_file(&compress).unwrap();
+        let (packing, cached, discarded) = run_with_events(&pipeline, &procedure, 3);
+        assert_eq!(cached, [false, false]);
+        assert_eq!(discarded.len(), 1, "{discarded:?}");
+        assert!(discarded[0].contains("gas-"), "{discarded:?}");
+        assert!(discarded[0].contains(problem), "{discarded:?}");
+        assert_eq!(packing, reference);
+        assert_eq!(std::fs::read(&gas).unwrap(), good_gas, "repaired");
+        assert_eq!(std::fs::read(&compress).unwrap(), good_compress);
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

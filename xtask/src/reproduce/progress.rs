@@ -79,6 +79,13 @@ impl Bar {
                 let what = if *cached { "cached" } else { "running" };
                 self.say(&format!("{name}: {what}"), true);
             }
+            Event::CacheDiscarded { path, error, .. } => {
+                eprintln!(
+                    "[{}] warning: cache file {} not used, rebuilding: {error}",
+                    self.label,
+                    path.display()
+                );
+            }
             Event::Md(o) => {
                 let msg = format!(
                     "compress t = {:.1} τ  Φ = {:.4}  z = {:.2}  max F = {:.1e}  σ err = {:.1e}  Ek = {:.1e}  I = {:.1e}",

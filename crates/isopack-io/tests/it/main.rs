@@ -4,6 +4,7 @@
 mod atomic;
 mod bad_files;
 mod common;
+mod fuzz;
 mod lammps;
 mod properties;
 mod roundtrip;
