@@ -33,7 +33,7 @@ pub enum PrepError {
         source: isopack_io::IoError,
     },
     /// A cache file holds the output of another step than its name says.
-    #[error("cache file {path} records step key {key}, not the step it is named after")]
+    #[error("cache file {path} records step key {key}, not the key it is named after")]
     CacheRecord {
         /// The file.
         path: PathBuf,

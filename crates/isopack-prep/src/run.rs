@@ -140,7 +140,7 @@ impl Pipeline {
             let key_hex = format!("{key:016x}");
             let cached = path
                 .exists()
-                .then(|| read_cached(&path, step, &key_hex))
+                .then(|| read_cached(&path, &key_hex))
                 .and_then(|read| {
                     read.map_err(|error| {
                         events(Event::CacheDiscarded {
@@ -227,12 +227,14 @@ fn cache_error(path: &Path, source: isopack_io::IoError) -> PrepError {
     }
 }
 
-/// The cached output of `step` under key `key` (hex), refused when the file
-/// is damaged or records another step (a file copied or renamed by hand).
-fn read_cached(path: &Path, step: &Step, key: &str) -> Result<(Packing, StepRecord), PrepError> {
+/// The cached output of the step with key `key` (hex), refused when the
+/// file is damaged or records another key (a file copied or renamed by
+/// hand). The key, not the step read back, is compared: the step's JSON
+/// record need not give back its floats bit for bit.
+fn read_cached(path: &Path, key: &str) -> Result<(Packing, StepRecord), PrepError> {
     let snapshot = read_snapshot(path).map_err(|e| cache_error(path, e))?;
     let record: StepRecord = serde_json::from_str(&snapshot.provenance.parameters)?;
-    if record.key != key || record.step != *step {
+    if record.key != key {
         return Err(PrepError::CacheRecord {
             path: path.to_path_buf(),
             key: record.key,

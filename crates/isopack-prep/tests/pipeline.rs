@@ -182,3 +182,25 @@ fn a_bad_cache_file_is_a_warned_miss_and_is_rebuilt() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Regression: the records of a resumed run are those of the fresh run, bit
+/// for bit. serde_json parsed floats to within an ulp until its
+/// `float_roundtrip` feature was enabled, so state D's κ came back from a
+/// cached record one ulp off and the sample's JSON output changed on resume.
+#[test]
+fn resumed_records_equal_the_fresh_ones_bit_for_bit() {
+    let dir = scratch("records-d");
+    let pipeline = Pipeline::new(&dir);
+    let procedure = Procedure::for_state(State::D, 32, 0.5).unwrap();
+    let (_, fresh) = pipeline.run(&procedure, 5, &mut |_| {}).unwrap();
+    let (_, cached, discarded) = run_with_events(&pipeline, &procedure, 5);
+    let (_, resumed) = pipeline.run(&procedure, 5, &mut |_| {}).unwrap();
+    assert_eq!(cached, [true, true]);
+    assert!(discarded.is_empty(), "{discarded:?}");
+    assert_eq!(resumed, fresh);
+    assert_eq!(
+        serde_json::to_string(&resumed).unwrap(),
+        serde_json::to_string(&fresh).unwrap()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

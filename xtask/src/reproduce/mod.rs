@@ -2,6 +2,7 @@
 //! isopack-prep, measures them with isopack-structure and prints Table IV
 //! beside the paper's values.
 
+mod limits;
 mod progress;
 mod rigidity;
 mod table;
@@ -12,7 +13,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use clap::Args;
-use isopack_core::{fcc_edge_cells, Packing};
+use isopack_core::Packing;
 use isopack_prep::{Pipeline, Procedure, State, StepOutcome, StepRecord};
 use isopack_structure::NetworkMetrics;
 use rayon::prelude::*;
@@ -26,10 +27,10 @@ use table::{Column, RunInfo, StateResult};
 pub struct ReproduceArgs {
     /// Beads per sample (n = 4k³). The default fits a 2-core machine in
     /// about ten minutes.
-    #[arg(long, default_value_t = 4000)]
+    #[arg(long, default_value_t = 4000, allow_negative_numbers = true)]
     n: usize,
     /// Samples per state.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
     samples: usize,
     /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
     #[arg(long)]
@@ -41,13 +42,13 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "target/reproduce")]
     out: PathBuf,
     /// Seed of the first sample; sample k uses seed + k.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
     /// Samples run at once (one thread each); default: the machine's cores.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Time limit of each MD compression, in τ.
-    #[arg(long, default_value_t = 4000.0)]
+    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
     max_time: f64,
 }
 
@@ -68,18 +69,13 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     } else {
         (args.n, args.samples)
     };
-    if fcc_edge_cells(n).is_none() {
-        bail!("--n {n}: the FCC start needs n = 4k³ (108, 256, 500, 864, 1372, 2048, 2916, 4000, ...)");
-    }
-    if samples == 0 {
-        bail!("--samples must be at least 1");
-    }
+    limits::check(&args, n, samples)?;
     let states = parse_states(&args.states)?;
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
+        .num_threads(threads)
         .build()
         .context("building the sample thread pool")?;
     std::fs::create_dir_all(&args.out)
@@ -151,7 +147,10 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
 fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     let mut states: Vec<State> = names
         .iter()
-        .map(|s| s.parse::<State>().map_err(anyhow::Error::msg))
+        .map(|s| {
+            s.parse::<State>()
+                .map_err(|e| anyhow::anyhow!("--states: {e}"))
+        })
         .collect::<anyhow::Result<_>>()?;
     states.sort();
     states.dedup();

@@ -1,0 +1,54 @@
+//! Checks of the numeric options of `reproduce-table-iv` before any work:
+//! each bad value is an error naming the option, never a clamp, an
+//! overflow or an allocation the machine cannot make.
+
+use anyhow::bail;
+use isopack_core::fcc_edge_cells;
+
+use super::ReproduceArgs;
+
+/// Largest FCC edge k accepted (n = 4k³ ≤ 4·10⁶ beads: a few GB).
+const MAX_EDGE_CELLS: usize = 100;
+/// Most samples per state accepted.
+const MAX_SAMPLES: usize = 10_000;
+/// Most sample threads accepted.
+const MAX_THREADS: usize = 1024;
+
+/// Checks `--n`, `--samples`, `--threads`, `--seed` and `--max-time` (with
+/// `n` and `samples` as `--full` sets them).
+pub fn check(args: &ReproduceArgs, n: usize, samples: usize) -> anyhow::Result<()> {
+    match fcc_edge_cells(n) {
+        None => bail!(
+            "--n {n}: the FCC start needs n = 4k³ (108, 256, 500, 864, 1372, 2048, 2916, 4000, ...)"
+        ),
+        Some(k) if k > MAX_EDGE_CELLS => {
+            bail!(
+                "--n {n}: at most 4·{MAX_EDGE_CELLS}³ = {} beads",
+                4 * MAX_EDGE_CELLS.pow(3)
+            )
+        }
+        Some(_) => {}
+    }
+    if samples == 0 || samples > MAX_SAMPLES {
+        bail!("--samples {samples}: must be between 1 and {MAX_SAMPLES}");
+    }
+    if let Some(t) = args.threads {
+        if t == 0 || t > MAX_THREADS {
+            bail!("--threads {t}: must be between 1 and {MAX_THREADS}");
+        }
+    }
+    if args.seed.checked_add(samples as u64 - 1).is_none() {
+        bail!(
+            "--seed {}: the last sample's seed (seed + {}) overflows u64",
+            args.seed,
+            samples - 1
+        );
+    }
+    if !(args.max_time.is_finite() && args.max_time > 0.0) {
+        bail!(
+            "--max-time {}: must be finite and > 0 (in τ)",
+            args.max_time
+        );
+    }
+    Ok(())
+}
