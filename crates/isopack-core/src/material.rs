@@ -99,6 +99,11 @@ pub struct Material {
 /// before any physical material (glass at 1 Pa has κ ≈ 1.8e7).
 const KAPPA_RANGE: (f64, f64) = (1e-100, 1e100);
 
+/// Largest ζ: 1 is critical damping (eq. 5, the paper uses 0.98); a
+/// thousand times that is no longer a contact law the explicit integrator
+/// can follow, and 1e300 would overflow the damping force.
+const ZETA_MAX: f64 = 1e3;
+
 impl Material {
     /// Builds a material from κ directly (reduced units). `zeta` is the
     /// fraction of critical damping of eq. 5.
@@ -127,6 +132,13 @@ impl Material {
             ParamError::positive("mu", mu)?;
         }
         ParamError::non_negative("zeta", zeta)?;
+        if zeta > ZETA_MAX {
+            return Err(ParamError {
+                field: "zeta",
+                value: zeta,
+                reason: "must be <= 1e3 (1 is critical damping)",
+            });
+        }
         Ok(Material {
             kappa,
             poisson,

@@ -12,6 +12,10 @@ use crate::{fcc_order_parameter, EdError, HardSpheres, RunReport, Thermal};
 /// exceed it.
 const PHI_MAX: f64 = 0.740_480_489_693_061;
 
+/// Most collisions one request may ask for, 2⁶², leaving headroom in the
+/// u64 collision counters.
+const MAX_COLLISIONS: f64 = 4.611_686_018_427_388e18;
+
 /// How [`HardSpheres::melt`] decides that the crystal has melted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeltParams {
@@ -120,10 +124,11 @@ impl HardSpheres {
     /// bead on average (C samples: 50).
     pub fn run_collisions_per_bead(&mut self, per_bead: f64) -> Result<RunReport, EdError> {
         ParamError::non_negative("collisions_per_bead", per_bead)?;
+        let count = self.collisions_for("collisions_per_bead", per_bead)?;
         let meter = PressureMeter::start(self);
         self.run(&Limits {
             until_time: f64::INFINITY,
-            max_collisions: self.collisions() + self.collisions_for(per_bead),
+            max_collisions: self.collisions() + count,
             max_kinetic_energy: f64::INFINITY,
         })?;
         Ok(meter.finish(self))
@@ -158,6 +163,7 @@ impl HardSpheres {
                 n,
                 lengths: l.to_array(),
             })?;
+        let chunk = self.collisions_for("check_every", params.check_every)?;
         let meter = PressureMeter::start(self);
         let root_n = (n as f64).sqrt();
         let mut order_history = Vec::new();
@@ -182,7 +188,7 @@ impl HardSpheres {
             }
             self.run(&Limits {
                 until_time: f64::INFINITY,
-                max_collisions: self.collisions() + self.collisions_for(params.check_every),
+                max_collisions: self.collisions() + chunk,
                 max_kinetic_energy: f64::INFINITY,
             })?;
         }
@@ -200,6 +206,7 @@ impl HardSpheres {
     pub fn ls_compress(&mut self, params: &LsParams) -> Result<LsReport, EdError> {
         let phi0 = self.solid_fraction();
         validate_ls(params, phi0)?;
+        let window = self.collisions_for("pressure_window", params.pressure_window)?;
         let n = self.len() as f64;
         let kinetic0 = self.running_kinetic_energy();
         let growth = params.growth_rate * (2.0 * kinetic0 / n).sqrt();
@@ -214,7 +221,6 @@ impl HardSpheres {
             .map(|&p| time_at(self, p))
             .collect();
         let mut crossed: Vec<u64> = Vec::with_capacity(t_breaks.len());
-        let window = self.collisions_for(params.pressure_window);
         let max_kinetic = kinetic0 * (1.0 + params.kinetic_energy_tolerance);
         let meter = PressureMeter::start(self);
         let mut pressure = PressureMeter::start(self);
@@ -265,9 +271,20 @@ impl HardSpheres {
         })
     }
 
-    /// Number of collisions that makes `per_bead` collisions per bead.
-    fn collisions_for(&self, per_bead: f64) -> u64 {
-        (0.5 * per_bead * self.len() as f64).round() as u64
+    /// Number of collisions that makes `per_bead` (finite, >= 0) collisions
+    /// per bead. More than 2⁶² is refused as `field`: the count would
+    /// saturate the u64 counters (and the run would never end).
+    fn collisions_for(&self, field: &'static str, per_bead: f64) -> Result<u64, ParamError> {
+        let count = (0.5 * per_bead * self.len() as f64).round();
+        if count < MAX_COLLISIONS {
+            Ok(count as u64)
+        } else {
+            Err(ParamError {
+                field,
+                value: per_bead,
+                reason: "asks for more than 2^62 collisions",
+            })
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 //! observations of a run and its final report.
 
 use glam::DVec3;
+use isopack_core::ParamError;
 use serde::{Deserialize, Serialize};
 
 /// When a run counts as equilibrated (Sec. III B 2, IV B). All values in
@@ -55,6 +56,33 @@ impl Equilibrium {
             check_interval: 0.5,
             stall_window: 25.0,
         }
+    }
+
+    /// Checks every field: the four thresholds must be > 0 and not NaN (+∞
+    /// disables a criterion), `check_interval` finite and > 0,
+    /// `stall_window` > 0 (+∞: never quench).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let thresholds = [
+            ("max_force", self.max_force),
+            ("max_moment", self.max_moment),
+            ("stress_tolerance", self.stress_tolerance),
+            (
+                "max_kinetic_energy_per_bead",
+                self.max_kinetic_energy_per_bead,
+            ),
+            ("stall_window", self.stall_window),
+        ];
+        for (field, value) in thresholds {
+            if value.is_nan() || value <= 0.0 {
+                return Err(ParamError {
+                    field,
+                    value,
+                    reason: "must be > 0 (infinity disables the criterion)",
+                });
+            }
+        }
+        ParamError::positive("check_interval", self.check_interval)?;
+        Ok(())
     }
 
     /// True when `state` satisfies every criterion.

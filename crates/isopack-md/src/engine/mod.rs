@@ -201,16 +201,7 @@ impl Md {
         max_time: f64,
         observer: &mut dyn FnMut(&Observation),
     ) -> Result<RunReport, MdError> {
-        ParamError::positive("check_interval", criteria.check_interval)?;
-        let positive = criteria.stall_window > 0.0;
-        if !positive {
-            return Err(ParamError {
-                field: "stall_window",
-                value: criteria.stall_window,
-                reason: "must be > 0 (infinity never quenches)",
-            }
-            .into());
-        }
+        criteria.validate()?;
         if max_time.is_nan() || max_time < 0.0 {
             return Err(ParamError {
                 field: "max_time",
