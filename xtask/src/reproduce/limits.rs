@@ -13,9 +13,15 @@ const MAX_EDGE_CELLS: usize = 100;
 const MAX_SAMPLES: usize = 10_000;
 /// Most sample threads accepted.
 const MAX_THREADS: usize = 1024;
+/// Largest C dilation λ: Φ drops by λ³, so 2 already starts C from a gas
+/// of Φ ≈ 0.08 (the paper: 1.005 and 1.01).
+const MAX_DILATION: f64 = 2.0;
+/// Longest C mixing, in collisions per bead (the paper: 50).
+const MAX_MIXING: f64 = 1e6;
 
-/// Checks `--n`, `--samples`, `--threads`, `--seed` and `--max-time` (with
-/// `n` and `samples` as `--full` sets them).
+/// Checks `--n`, `--samples`, `--threads`, `--seed`, `--max-time`,
+/// `--c-dilation` and `--c-collisions` (with `n` and `samples` as `--full`
+/// sets them; the C options even when C is not built).
 pub fn check(args: &ReproduceArgs, n: usize, samples: usize) -> anyhow::Result<()> {
     match fcc_edge_cells(n) {
         None => bail!(
@@ -48,6 +54,18 @@ pub fn check(args: &ReproduceArgs, n: usize, samples: usize) -> anyhow::Result<(
         bail!(
             "--max-time {}: must be finite and > 0 (in τ)",
             args.max_time
+        );
+    }
+    if !(1.0..=MAX_DILATION).contains(&args.c_dilation) {
+        bail!(
+            "--c-dilation {}: must lie in [1, {MAX_DILATION}]",
+            args.c_dilation
+        );
+    }
+    if !(0.0..=MAX_MIXING).contains(&args.c_collisions) {
+        bail!(
+            "--c-collisions {}: must lie in [0, {MAX_MIXING:e}] (collisions per bead)",
+            args.c_collisions
         );
     }
     Ok(())

@@ -1,11 +1,9 @@
 //! `cargo xtask reproduce-table-iv`: prepares the paper's states with
-//! isopack-prep, measures them with isopack-structure and prints Table IV
+//! isopack-prep, measures them with isopack-analysis and prints Table IV
 //! beside the paper's values.
 
 mod limits;
 mod progress;
-mod rigidity;
-mod table;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -13,14 +11,12 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use clap::Args;
+use isopack_analysis::{analyse, Analysis, AnalysisParams, RunInfo, RunProvenance, TableIv};
 use isopack_core::Packing;
-use isopack_prep::{Pipeline, Procedure, State, StepOutcome, StepRecord};
-use isopack_structure::NetworkMetrics;
+use isopack_prep::{Pipeline, Procedure, State, StepOutcome, StepRecord, ENGINE_REVISION};
 use rayon::prelude::*;
 
 use progress::Bars;
-use rigidity::RigiditySummary;
-use table::{Column, RunInfo, StateResult};
 
 /// Options of `reproduce-table-iv`.
 #[derive(Args, Debug)]
@@ -35,8 +31,9 @@ pub struct ReproduceArgs {
     /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
     #[arg(long)]
     full: bool,
-    /// States to build, comma-separated (implemented: A, D).
-    #[arg(long, value_delimiter = ',', default_value = "A,D")]
+    /// States to build, comma-separated: A, A' (or Ap), B, C, D, Z. B
+    /// builds on D's packings and C on A's, from the same cache.
+    #[arg(long, value_delimiter = ',', default_value = "A,B,C,D")]
     states: Vec<String>,
     /// Output directory (tables, dumps, and the step cache in `cache/`).
     #[arg(long, default_value = "target/reproduce")]
@@ -50,6 +47,50 @@ pub struct ReproduceArgs {
     /// Time limit of each MD compression, in τ.
     #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
     max_time: f64,
+    /// State C's dilation λ before mixing (the paper: 1.005; its check of
+    /// the route: 1.01).
+    #[arg(long, default_value_t = 1.005, allow_negative_numbers = true)]
+    c_dilation: f64,
+    /// State C's mixing length, collisions per bead (2 N_coll / n; the
+    /// paper: 50; its check of the route: 0, no mixing).
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
+    c_collisions: f64,
+}
+
+/// How each state's procedure is made: the paper's, except for the C
+/// route's two parameters, which the paper itself varies (Sec. IV B 3).
+#[derive(Clone, Copy)]
+struct Recipe {
+    n: usize,
+    max_time: f64,
+    c_dilation: f64,
+    c_collisions: f64,
+}
+
+impl Recipe {
+    fn procedure(&self, state: State) -> Result<Procedure, isopack_core::ParamError> {
+        match state {
+            State::C => Procedure::c(self.n, self.max_time, self.c_dilation, self.c_collisions),
+            _ => Procedure::for_state(state, self.n, self.max_time),
+        }
+    }
+
+    /// A note under the table when C is not the paper's C.
+    fn c_note(&self, states: &[State]) -> Option<String> {
+        let paper = Recipe {
+            c_dilation: 1.005,
+            c_collisions: 50.0,
+            ..*self
+        };
+        let changed =
+            self.c_dilation != paper.c_dilation || self.c_collisions != paper.c_collisions;
+        (changed && states.contains(&State::C)).then(|| {
+            format!(
+                "\nC was built with λ = {} and {} collisions per bead (the paper's C: λ = 1.005, 50), so its Δ/SE compare a variant with the paper's C. The paper's checks of the route (Sec. IV B 3): λ = 1.01 gives Φ ≃ 0.633, z* ≃ 4.54; no mixing gives z* ≃ 5.5.\n",
+                self.c_dilation, self.c_collisions
+            )
+        })
+    }
 }
 
 /// One finished sample.
@@ -58,8 +99,7 @@ struct Sample {
     index: usize,
     packing: Packing,
     records: Vec<StepRecord>,
-    metrics: NetworkMetrics,
-    rigidity: RigiditySummary,
+    analysis: Analysis,
 }
 
 /// Runs the task.
@@ -71,6 +111,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     };
     limits::check(&args, n, samples)?;
     let states = parse_states(&args.states)?;
+    let seeds: Vec<u64> = (0..samples).map(|k| args.seed + k as u64).collect();
+    let provenance = RunProvenance::capture(seeds, ENGINE_REVISION);
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
@@ -82,43 +124,39 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     let pipeline = Pipeline::new(args.out.join("cache"));
 
-    let jobs: Vec<(State, usize)> = states
-        .iter()
-        .flat_map(|&s| (0..samples).map(move |k| (s, k)))
-        .collect();
+    let recipe = Recipe {
+        n,
+        max_time: args.max_time,
+        c_dilation: args.c_dilation,
+        c_collisions: args.c_collisions,
+    };
+    // Refuse a bad C parameter before hours of A are spent.
+    if states.contains(&State::C) {
+        recipe.procedure(State::C)?;
+    }
+    let chains = job_chains(&states, samples);
+    let jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
     let bars = Bars::new(&jobs, n);
     let start = Instant::now();
     let finished: Vec<anyhow::Result<Sample>> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(state, index)| {
-                let procedure = Procedure::for_state(state, n, args.max_time)?;
-                let seed = args.seed + index as u64;
-                let bar = bars.get(state, index);
-                let (packing, records) = pipeline
-                    .run(&procedure, seed, &mut |event| bar.event(&event))
-                    .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
-                bar.finish();
-                let (backbone, metrics) = NetworkMetrics::of_packing(&packing)
-                    .with_context(|| format!("metrics of state {state}, sample {index}"))?;
-                let rigidity = rigidity::check(&packing, &backbone)
-                    .with_context(|| format!("rigidity of state {state}, sample {index}"))?;
-                Ok(Sample {
-                    state,
-                    index,
-                    packing,
-                    records,
-                    metrics,
-                    rigidity,
+        chains
+            .par_iter()
+            .flat_map_iter(|chain| {
+                // In order: the state built on another finds it in the cache.
+                chain.iter().map(|&(state, index)| {
+                    let seed = args.seed + index as u64;
+                    prepare_sample(&pipeline, &recipe, state, index, seed, &bars)
                 })
             })
             .collect()
     });
     bars.clear();
-    let finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
+    let mut finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
+    finished.sort_by_key(|s| (s.state, s.index));
     let wall = start.elapsed().as_secs_f64();
 
     for s in &finished {
-        write_sample(&args.out, s)?;
+        write_sample(&args.out, s, &provenance)?;
     }
     let info = RunInfo {
         n,
@@ -129,10 +167,14 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             .map(|s| (s.to_string(), s.material().kappa()))
             .collect(),
     };
-    let results = collect(&finished);
-    let mut md = table::markdown(&info, &results);
+    let table = TableIv {
+        info,
+        states: collect(&finished),
+    };
+    let mut md = table.markdown(&provenance);
+    md.extend(recipe.c_note(&states));
     md.push_str(&sample_lines(&finished));
-    let json = table::json(&info, &results);
+    let json = table.json(&provenance);
     isopack_io::write_text(args.out.join("table-iv.md"), &md)?;
     isopack_io::write_text(
         args.out.join("table-iv.json"),
@@ -142,6 +184,50 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let written = args.out.join("table-iv.md");
     crate::stdout::line(format_args!("written: {}", written.display()))?;
     Ok(())
+}
+
+/// The (state, sample) jobs in chains run one after the other: a state
+/// built on another (B on D, C on A) follows it in the same chain when both
+/// are asked for, so their shared steps are built once and never by two
+/// threads at the same time. Chains of different samples run in parallel.
+fn job_chains(states: &[State], samples: usize) -> Vec<Vec<(State, usize)>> {
+    let mut chains = Vec::new();
+    for k in 0..samples {
+        for &state in states {
+            let base = state.builds_on().filter(|b| states.contains(b));
+            if states.iter().any(|s| s.builds_on() == Some(state)) {
+                continue; // runs in the chain of the state built on it
+            }
+            chains.push(base.into_iter().chain([state]).map(|s| (s, k)).collect());
+        }
+    }
+    chains
+}
+
+/// Prepares one sample through the cached pipeline and analyses it.
+fn prepare_sample(
+    pipeline: &Pipeline,
+    recipe: &Recipe,
+    state: State,
+    index: usize,
+    seed: u64,
+    bars: &Bars,
+) -> anyhow::Result<Sample> {
+    let procedure = recipe.procedure(state)?;
+    let bar = bars.get(state, index);
+    let (packing, records) = pipeline
+        .run(&procedure, seed, &mut |event| bar.event(&event))
+        .with_context(|| format!("state {state}, sample {index} (seed {seed})"))?;
+    bar.finish();
+    let analysis = analyse(&packing, &AnalysisParams::default())
+        .with_context(|| format!("analysis of state {state}, sample {index}"))?;
+    Ok(Sample {
+        state,
+        index,
+        packing,
+        records,
+        analysis,
+    })
 }
 
 fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
@@ -155,84 +241,129 @@ fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     states.sort();
     states.dedup();
     if states.is_empty() {
-        bail!("--states is empty (implemented: A, D)");
+        bail!("--states is empty (known: A, A' (or Ap), B, C, D, Z)");
     }
     Ok(states)
 }
 
-/// Per-state columns of Table IV from the samples' metrics. Columns a
-/// metric could not give (no backbone contact, say) stay absent.
-fn collect(samples: &[Sample]) -> BTreeMap<String, StateResult> {
-    let mut out: BTreeMap<String, StateResult> = BTreeMap::new();
+/// Per-state results of Table IV from the samples' analyses.
+fn collect(samples: &[Sample]) -> BTreeMap<String, isopack_analysis::StateResult> {
+    let mut out: BTreeMap<String, isopack_analysis::StateResult> = BTreeMap::new();
     for s in samples {
-        let m = &s.metrics;
-        let entry = out.entry(s.state.to_string()).or_default();
-        let mut push = |col: Column, v: Option<f64>| {
-            if let Some(v) = v {
-                entry.values.entry(col).or_default().push(v);
-            }
-        };
-        push(Column::Phi, Some(m.solid_fraction));
-        push(Column::ZStar, m.z_star);
-        push(Column::X0, Some(m.x0));
-        push(Column::X2, Some(m.x2));
-        push(Column::Z2, m.z2);
-        push(Column::M1, m.forces.m1);
-        push(Column::M2, m.forces.m2);
+        out.entry(s.state.to_string())
+            .or_default()
+            .push(&s.analysis);
     }
     out
 }
 
-/// One line per sample: how its MD stage ended and what the rigidity check
-/// says, so a sample stopped by the time limit or with a floppy backbone is
-/// never silently counted.
+/// One line per sample: how each of its MD stages ended (B and C run the
+/// stages of D and A first), the residuals of the last one, and what the
+/// rigidity check says, so a sample stopped by the time limit or with a
+/// floppy backbone is never silently counted.
 fn sample_lines(samples: &[Sample]) -> String {
-    let mut out = String::from("\n| sample | MD outcome | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut out = String::from("\n| sample | MD stages | τ | steps | max force | stress error | Ek per bead | backbone | k | h | h/N*_f | z0 |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for s in samples {
-        for r in &s.records {
-            if let StepOutcome::Md {
-                equilibrium,
-                duration,
-                steps,
-                max_force,
-                stress_error,
-                kinetic_energy_per_bead,
-                quenches,
-            } = r.outcome
-            {
-                let verdict = match (equilibrium, quenches) {
-                    (true, 0) => "equilibrium".to_string(),
-                    (true, q) => format!("equilibrium ({q} quench)"),
-                    (false, _) => "TIME LIMIT (not equilibrated)".to_string(),
-                };
-                let r = &s.rigidity;
-                let rigid = match (r.rigid, r.failing_bead) {
-                    (true, _) => "rigid".to_string(),
-                    (false, Some(b)) => format!("FLOPPY (bead {b})"),
-                    (false, None) => "FLOPPY".to_string(),
-                };
-                let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
-                let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
-                out.push_str(&format!(
-                    "| {}-{} | {verdict} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
-                    s.state, s.index, opt(r.k), opt(r.h), optf(r.h_per_dof), optf(r.z0)
-                ));
-            }
-        }
+        let md: Vec<&StepOutcome> = s
+            .records
+            .iter()
+            .map(|r| &r.outcome)
+            .filter(|o| matches!(o, StepOutcome::Md { .. }))
+            .collect();
+        let verdicts: Vec<String> = md.iter().map(|o| md_verdict(o)).collect();
+        let Some(&&StepOutcome::Md {
+            duration,
+            steps,
+            max_force,
+            stress_error,
+            kinetic_energy_per_bead,
+            ..
+        }) = md.last()
+        else {
+            continue;
+        };
+        let r = s.analysis.rigidity.as_ref();
+        let rigid = match r.map(|r| (r.rigid, r.failing_bead)) {
+            Some((true, _)) => "rigid".to_string(),
+            Some((false, Some(b))) => format!("FLOPPY (bead {b})"),
+            Some((false, None)) => "FLOPPY".to_string(),
+            None => "not checked".to_string(),
+        };
+        let opt = |v: Option<usize>| v.map_or("—".into(), |v| v.to_string());
+        let optf = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.3}"));
+        out.push_str(&format!(
+            "| {}-{} | {} | {duration:.1} | {steps} | {max_force:.2e} | {stress_error:.2e} | {kinetic_energy_per_bead:.2e} | {rigid} | {} | {} | {} | {} |\n",
+            s.state,
+            s.index,
+            verdicts.join(" → "),
+            opt(r.and_then(|r| r.k)),
+            opt(r.and_then(|r| r.h)),
+            optf(r.and_then(|r| r.h_per_dof)),
+            optf(r.and_then(|r| r.z0))
+        ));
     }
     out
+}
+
+/// "equilibrium", "equilibrium (1 quench)" or a loud time-limit mark.
+fn md_verdict(outcome: &StepOutcome) -> String {
+    match outcome {
+        StepOutcome::Md {
+            equilibrium: true,
+            quenches: 0,
+            ..
+        } => "equilibrium".to_string(),
+        StepOutcome::Md {
+            equilibrium: true,
+            quenches,
+            ..
+        } => format!("equilibrium ({quenches} quench)"),
+        _ => "TIME LIMIT (not equilibrated)".to_string(),
+    }
 }
 
 /// Dumps of the final packing and its metrics as JSON.
-fn write_sample(out: &Path, s: &Sample) -> anyhow::Result<()> {
-    let stem = format!("{}-{}", s.state, s.index);
+fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::Result<()> {
+    let stem = format!("{}-{}", s.state.file_stem(), s.index);
     isopack_io::write_lammps_dump(out.join(format!("{stem}.dump")), &s.packing, 0)?;
     isopack_io::write_lammps_contacts(out.join(format!("{stem}.contacts.dump")), &s.packing, 0)?;
-    let json =
-        serde_json::json!({"metrics": s.metrics, "rigidity": s.rigidity, "steps": s.records});
+    let json = serde_json::json!({
+        "metrics": s.analysis.metrics,
+        "rigidity": s.analysis.rigidity,
+        "steps": s.records,
+        "provenance": provenance,
+    });
     isopack_io::write_text(
         out.join(format!("{stem}.json")),
         &serde_json::to_string_pretty(&json)?,
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_job_runs_once_and_after_the_state_it_builds_on() {
+        let states = [State::A, State::B, State::C, State::D, State::Z];
+        let chains = job_chains(&states, 3);
+        let mut jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
+        for chain in &chains {
+            for (pos, (state, k)) in chain.iter().enumerate() {
+                if let Some(base) = state.builds_on() {
+                    assert!(chain[..pos].contains(&(base, *k)), "{chain:?}");
+                }
+            }
+        }
+        jobs.sort();
+        let mut expected: Vec<(State, usize)> = states
+            .iter()
+            .flat_map(|&s| (0..3).map(move |k| (s, k)))
+            .collect();
+        expected.sort();
+        assert_eq!(jobs, expected);
+        // B alone still builds (D's steps run inside its own procedure).
+        assert_eq!(job_chains(&[State::B], 1), vec![vec![(State::B, 0)]]);
+    }
 }

@@ -7,9 +7,17 @@ use std::process::{Command, Output};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// Lines of the outputs that carry wall-clock times (the only bytes that
-/// may differ between equal runs).
-const CLOCK_MARKERS: [&str; 4] = ["wall_seconds", "wall time", "created_unix", "timestamp"];
+/// Lines of the outputs that carry wall-clock times or the run's
+/// provenance (start time, command line with its `--out`: the only bytes
+/// that may differ between equal runs), and JSON keys likewise.
+const CLOCK_MARKERS: [&str; 6] = [
+    "wall_seconds",
+    "wall time",
+    "created_unix",
+    "timestamp",
+    "engine revision",
+    "provenance",
+];
 
 fn env_or(name: &str, default: &str) -> String {
     std::env::var(name).unwrap_or_else(|_| default.to_owned())
@@ -92,7 +100,8 @@ pub fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
             .to_string();
         let bytes = std::fs::read(&path).expect("readable output");
         let bytes = match String::from_utf8(bytes) {
-            Ok(text) if name.ends_with(".json") || name.ends_with(".md") => text
+            Ok(text) if name.ends_with(".json") => without_clocks(&text),
+            Ok(text) if name.ends_with(".md") => text
                 .lines()
                 .filter(|l| !CLOCK_MARKERS.iter().any(|m| l.contains(m)))
                 .collect::<Vec<_>>()
@@ -104,6 +113,24 @@ pub fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         files.insert(name, bytes);
     }
     files
+}
+
+/// A JSON text with every key naming a clock or the provenance removed, at
+/// any depth (the sidecar's `created_unix`, the tables' `provenance`).
+fn without_clocks(text: &str) -> Vec<u8> {
+    fn strip(value: &mut serde_json::Value) {
+        match value {
+            serde_json::Value::Object(map) => {
+                map.retain(|k, _| !CLOCK_MARKERS.iter().any(|m| k.contains(m)));
+                map.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(items) => items.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let mut value: serde_json::Value = serde_json::from_str(text).expect("output JSON parses");
+    strip(&mut value);
+    serde_json::to_vec_pretty(&value).expect("JSON")
 }
 
 /// Files under `dir`, recursively, sorted.

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use crate::common::scratch;
 
 /// (option, value, piece of the error message).
-const CASES: [(&str, &str, &str); 22] = [
+const CASES: [(&str, &str, &str); 31] = [
     ("--n", "0", "--n 0"),
     ("--n", "-108", "--n"),
     ("--n", "NaN", "--n"),
@@ -29,6 +29,15 @@ const CASES: [(&str, &str, &str); 22] = [
     ("--max-time", "NaN", "--max-time NaN"),
     ("--max-time", "inf", "--max-time inf"),
     ("--max-time", "1e309", "--max-time inf"),
+    ("--c-dilation", "0.5", "--c-dilation 0.5"),
+    ("--c-dilation", "-1", "--c-dilation -1"),
+    ("--c-dilation", "NaN", "--c-dilation NaN"),
+    ("--c-dilation", "inf", "--c-dilation inf"),
+    ("--c-dilation", "1e300", "--c-dilation 1000"),
+    ("--c-collisions", "-1", "--c-collisions -1"),
+    ("--c-collisions", "NaN", "--c-collisions NaN"),
+    ("--c-collisions", "inf", "--c-collisions inf"),
+    ("--c-collisions", "1e300", "--c-collisions 1000"),
     ("--states", "", "--states"),
     ("--states", "A,Q", "unknown state `Q`"),
 ];
@@ -43,6 +52,8 @@ fn arguments(option: &str, value: &str) -> Vec<String> {
         ("--max-time", "1"),
         ("--threads", "1"),
         ("--seed", "1"),
+        ("--c-dilation", "1.005"),
+        ("--c-collisions", "50"),
     ];
     valid
         .iter()
