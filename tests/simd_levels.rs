@@ -1,10 +1,9 @@
 //! End to end at every instruction level: the paper's six procedures at
 //! n = 108 (one sample, FCC → gas → MD, B and C on D's and A's packings
-//! from the same cache) give bit for bit the packings and step outcomes of
-//! engine revision 7 as main computed them before the SIMD tokens and the
-//! contact-loop refactoring (`REVISION_7`, computed with this file's child
-//! test on main at f614eb3). Each level runs in a child process with
-//! `ISOPACK_SIMD` set, so the level reaches every engine the procedures
+//! from the same cache) give bit for bit the packings of engine revision 7
+//! as main computed them before the SIMD tokens, the contact-loop
+//! refactoring and the packing contract (`REVISION_7`). Each level runs in
+//! a child process with `ISOPACK_SIMD` set, so the level reaches every engine the procedures
 //! build; a level this CPU lacks is skipped and named on stderr.
 
 use std::process::Command;
@@ -19,15 +18,19 @@ const SEED: u64 = 3;
 /// MD time limit of each compression, in τ.
 const MAX_TIME: f64 = 3000.0;
 
-/// FNV-1a of the JSON of each state's final packing and step outcomes,
-/// in the order of [`ORDER`], computed on main at f614eb3.
+/// FNV-1a of [`packing_bits`] of each state's final packing, in the order
+/// of [`ORDER`]. Pinned after the contract merge (no diameter field, so the
+/// JSON fingerprints of f614eb3 no longer apply), on packings checked equal
+/// to those of f614eb3/92a41ec: the LAMMPS dumps of beads and contacts of
+/// all six states at this n and seed, written by both builds, are
+/// identical (`cmp`, 2026-12-24).
 const REVISION_7: [(&str, u64); 6] = [
-    ("A", 0xa810_d7c3_f627_da32),
-    ("D", 0x359e_04a3_1833_7830),
-    ("A'", 0x67c2_bf39_8739_a341),
-    ("B", 0x5bd7_9dc1_7cb8_64e1),
-    ("C", 0xf860_f6b6_99d6_9ba1),
-    ("Z", 0x0285_1ec9_4959_56e5),
+    ("A", 0xffa4_20f5_3f40_8f76),
+    ("D", 0x71b9_7043_dd94_e29e),
+    ("A'", 0x57c9_46ed_34a1_b28f),
+    ("B", 0xc574_ea88_bde8_624d),
+    ("C", 0x5173_3b8b_49f3_f277),
+    ("Z", 0x49bb_ca5c_761d_3338),
 ];
 
 /// The states in an order that finds B's and C's first steps in the cache.
@@ -40,9 +43,35 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
+/// The bits of everything physical in a packing: the cell, the five bead
+/// columns and each contact's pair, branch and forces. Not its JSON, whose
+/// layout changes with the file format (the diameter field went) and
+/// whose step outcomes read back from the cache are parsed, not computed.
+fn packing_bits(p: &isopack::types::Packing) -> Vec<u8> {
+    let b = &p.beads;
+    let vectors = [p.cell.lengths()]
+        .into_iter()
+        .chain(
+            [&b.s, &b.vel, &b.omega, &b.force, &b.torque]
+                .into_iter()
+                .flatten()
+                .copied(),
+        )
+        .chain(p.contacts.iter().flat_map(|c| [c.branch, c.tangential]));
+    let mut bytes: Vec<u8> = vectors
+        .flat_map(|v| v.to_array())
+        .flat_map(f64::to_le_bytes)
+        .collect();
+    for c in &p.contacts {
+        bytes.extend(c.i.to_le_bytes());
+        bytes.extend(c.j.to_le_bytes());
+        bytes.extend(c.normal_force.to_le_bytes());
+    }
+    bytes
+}
+
 /// Runs every state in one fresh cache and returns `state fingerprint`
-/// lines. JSON prints each float in its shortest exact form, so one bit
-/// changed anywhere changes the fingerprint.
+/// lines: one bit changed anywhere in a packing changes its fingerprint.
 fn fingerprints() -> Vec<String> {
     let dir = std::env::temp_dir().join(format!("isopack-simd-levels-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -51,10 +80,8 @@ fn fingerprints() -> Vec<String> {
         .iter()
         .map(|&state| {
             let procedure = Procedure::for_state(state, N, MAX_TIME).expect("procedure");
-            let (packing, records) = pipeline.run(&procedure, SEED, &mut |_| {}).expect("run");
-            let outcomes: Vec<_> = records.iter().map(|r| &r.outcome).collect();
-            let json = serde_json::to_vec(&(&packing, &outcomes)).expect("json");
-            format!("{state} {:#018x}", fnv1a(&json))
+            let (packing, _) = pipeline.run(&procedure, SEED, &mut |_| {}).expect("run");
+            format!("{state} {:#018x}", fnv1a(&packing_bits(&packing)))
         })
         .collect();
     std::fs::remove_dir_all(&dir).expect("remove the cache");

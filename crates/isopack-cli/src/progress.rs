@@ -115,6 +115,13 @@ impl Line {
                 };
                 self.say(&format!("{}: {what}", self.step_name(*index, name)), true);
             }
+            Event::CacheDiscarded { path, error, .. } => {
+                // Always said, on a terminal too: a rebuilt step costs time.
+                eprintln!(
+                    "warning: cache file {} not used, rebuilding: {error}",
+                    path.display()
+                );
+            }
             Event::Md(o) => {
                 let Ok(mut stage) = self.stage.lock() else {
                     return;

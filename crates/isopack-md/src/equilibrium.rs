@@ -59,19 +59,31 @@ impl Equilibrium {
         }
     }
 
-    /// Checks the criteria and a run's `max_time` (in τ): a positive check
-    /// interval and stall window (infinity never quenches), and
+    /// Checks the criteria and a run's `max_time` (in τ): the four
+    /// thresholds and the stall window > 0 and not NaN (+∞ disables a
+    /// criterion, or never quenches), a finite positive check interval, and
     /// `max_time ≥ 0` (infinity runs until equilibrium).
     pub fn validate(&self, max_time: f64) -> Result<(), ParamError> {
-        ParamError::positive("check_interval", self.check_interval)?;
-        let positive = self.stall_window > 0.0;
-        if !positive {
-            return Err(ParamError {
-                field: "stall_window",
-                value: self.stall_window,
-                reason: "must be > 0 (infinity never quenches)",
-            });
+        let thresholds = [
+            ("max_force", self.max_force),
+            ("max_moment", self.max_moment),
+            ("stress_tolerance", self.stress_tolerance),
+            (
+                "max_kinetic_energy_per_bead",
+                self.max_kinetic_energy_per_bead,
+            ),
+            ("stall_window", self.stall_window),
+        ];
+        for (field, value) in thresholds {
+            if value.is_nan() || value <= 0.0 {
+                return Err(ParamError {
+                    field,
+                    value,
+                    reason: "must be > 0 (infinity disables the criterion)",
+                });
+            }
         }
+        ParamError::positive("check_interval", self.check_interval)?;
         if max_time.is_nan() || max_time < 0.0 {
             return Err(ParamError {
                 field: "max_time",

@@ -35,6 +35,14 @@ pub enum PrepError {
         /// other variants should not pay for its size).
         source: Box<isopack_io::IoError>,
     },
+    /// A cache file holds the output of another step than its name says.
+    #[error("cache file {path} records step key {key}, not the key it is named after")]
+    CacheRecord {
+        /// The file.
+        path: PathBuf,
+        /// Key recorded in the file.
+        key: String,
+    },
     /// The dilation of a C preparation left two beads overlapping as hard
     /// spheres (the input's overlaps exceed 1 − 1/λ).
     #[error("step `mix`: dilation by λ = {dilation} leaves beads {i} and {j} overlapping (centre distance {distance} a < 1 a); the input's overlaps need a larger λ")]

@@ -2,6 +2,7 @@
 //! isopack-prep, measures them with isopack-analysis and prints Table IV
 //! beside the paper's values.
 
+mod limits;
 mod progress;
 
 use std::collections::BTreeMap;
@@ -11,7 +12,7 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use clap::Args;
 use isopack_analysis::{analyse, Analysis, AnalysisParams, RunInfo, RunProvenance, TableIv};
-use isopack_core::{fcc_edge_cells, Packing};
+use isopack_core::Packing;
 use isopack_prep::{Pipeline, Procedure, State, StepOutcome, StepRecord, ENGINE_REVISION};
 use rayon::prelude::*;
 
@@ -22,10 +23,10 @@ use progress::Bars;
 pub struct ReproduceArgs {
     /// Beads per sample (n = 4k³). The default fits a 2-core machine in
     /// about ten minutes.
-    #[arg(long, default_value_t = 4000)]
+    #[arg(long, default_value_t = 4000, allow_negative_numbers = true)]
     n: usize,
     /// Samples per state.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
     samples: usize,
     /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
     #[arg(long)]
@@ -38,21 +39,21 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "target/reproduce")]
     out: PathBuf,
     /// Seed of the first sample; sample k uses seed + k.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
     /// Samples run at once (one thread each); default: the machine's cores.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Time limit of each MD compression, in τ.
-    #[arg(long, default_value_t = 4000.0)]
+    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
     max_time: f64,
     /// State C's dilation λ before mixing (the paper: 1.005; its check of
     /// the route: 1.01).
-    #[arg(long, default_value_t = 1.005)]
+    #[arg(long, default_value_t = 1.005, allow_negative_numbers = true)]
     c_dilation: f64,
     /// State C's mixing length, collisions per bead (2 N_coll / n; the
     /// paper: 50; its check of the route: 0, no mixing).
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     c_collisions: f64,
 }
 
@@ -108,12 +109,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     } else {
         (args.n, args.samples)
     };
-    if fcc_edge_cells(n).is_none() {
-        bail!("--n {n}: the FCC start needs n = 4k³ (108, 256, 500, 864, 1372, 2048, 2916, 4000, ...)");
-    }
-    if samples == 0 {
-        bail!("--samples must be at least 1");
-    }
+    limits::check(&args, n, samples)?;
     let states = parse_states(&args.states)?;
     let seeds: Vec<u64> = (0..samples).map(|k| args.seed + k as u64).collect();
     let provenance = RunProvenance::capture(seeds, ENGINE_REVISION);
@@ -121,7 +117,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
+        .num_threads(threads)
         .build()
         .context("building the sample thread pool")?;
     std::fs::create_dir_all(&args.out)
@@ -237,7 +233,10 @@ fn prepare_sample(
 fn parse_states(names: &[String]) -> anyhow::Result<Vec<State>> {
     let mut states: Vec<State> = names
         .iter()
-        .map(|s| s.parse::<State>().map_err(anyhow::Error::msg))
+        .map(|s| {
+            s.parse::<State>()
+                .map_err(|e| anyhow::anyhow!("--states: {e}"))
+        })
         .collect::<anyhow::Result<_>>()?;
     states.sort();
     states.dedup();

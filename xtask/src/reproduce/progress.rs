@@ -89,6 +89,13 @@ impl Bar {
                         .store(f64::NEG_INFINITY.to_bits(), Ordering::Relaxed);
                 }
             }
+            Event::CacheDiscarded { path, error, .. } => {
+                eprintln!(
+                    "[{}] warning: cache file {} not used, rebuilding: {error}",
+                    self.label,
+                    path.display()
+                );
+            }
             Event::Md(o) => {
                 let step = self.step.lock().map_or("md", |s| *s);
                 let msg = format!(

@@ -63,7 +63,8 @@ pub fn read_lammps_packing(input: &DumpInput<'_>) -> Result<Packing, DumpError> 
         contacts,
         material: input.material,
     };
-    packing.validate()
+    packing
+        .validate()
         .map_err(|e| DumpError::file(input.beads, DumpProblem::Invalid(e)))?;
     Ok(packing)
 }

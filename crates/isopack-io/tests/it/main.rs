@@ -6,6 +6,7 @@ mod bad_files;
 mod common;
 mod dump_read;
 mod export;
+mod fuzz;
 mod lammps;
 mod properties;
 mod roundtrip;
