@@ -168,7 +168,7 @@ pub enum DumpProblem {
     Sidecar(String),
     /// The packing read fails isopack's checks.
     #[error("the packing read is invalid: {0}")]
-    Invalid(isopack_core::PackingError),
+    Invalid(Box<isopack_core::PackingError>),
     /// A parameter (pressure, κ, ...) is invalid.
     #[error(transparent)]
     Param(#[from] ParamError),

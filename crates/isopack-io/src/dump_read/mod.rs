@@ -65,7 +65,7 @@ pub fn read_lammps_packing(input: &DumpInput<'_>) -> Result<Packing, DumpError> 
     };
     packing
         .validate()
-        .map_err(|e| DumpError::file(input.beads, DumpProblem::Invalid(e)))?;
+        .map_err(|e| DumpError::file(input.beads, DumpProblem::Invalid(Box::new(e))))?;
     Ok(packing)
 }
 
