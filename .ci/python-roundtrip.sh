@@ -20,8 +20,9 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/pip" install --quiet --disable-pip-version-check gsd freud-analysis numpy
 
-cargo build --release --quiet -p isopack-cli
-isopack="target/release/isopack"
+# The ci profile: the same build the tests then use, not a second one.
+cargo build --profile ci --quiet -p isopack-cli
+isopack="target/ci/isopack"
 "$isopack" prepare --state A --n 108 --seed 1 --out "$work/packings" >/dev/null 2>"$work/prepare.log"
 snapshot="$work/packings/A-1.isnap"
 "$isopack" info --json "$snapshot" >"$work/info.json"

@@ -43,7 +43,7 @@ fn bad_requests_are_named() {
             "--out",
             arg(&dir.join("no/such/dir/a.gsd")),
         ],
-        "cannot create `",
+        "cannot create a temporary file for `",
     );
     let unknown =
         crate::common::isopack(&["export", arg(small_a()), "--format", "xyz", "--out", "x"]);
