@@ -85,6 +85,14 @@ fn contacts_per_bead(
     put(&mut rows, two, "z", Some(settled.z()));
     put(&mut rows, two, "z_eq33", Some(m.z + 6.0 * m.x0 - 2.0 * rr));
     put(&mut rows, two, "rr_per_bead", Some(rr));
+    let rattlers = analysis.backbone.rattlers.len();
+    let per_rattler = settled.contacts.len() as f64 / rattlers as f64;
+    put(
+        &mut rows,
+        two,
+        "new_per_rattler",
+        (rattlers > 0).then_some(per_rattler),
+    );
     let changed = (0..m.n)
         .filter(|&b| analysis.backbone.valence[b] == 2 && settled.valence[b] > 2)
         .count();
@@ -95,7 +103,7 @@ fn contacts_per_bead(
         "unsettled",
         Some(settled.unsettled.len() as f64),
     );
-    put(&mut rows, two, "stuck", Some(settled.stuck.len() as f64));
+    put(&mut rows, two, "max_residual", Some(settled.max_residual));
     Ok(rows)
 }
 

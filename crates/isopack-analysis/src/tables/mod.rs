@@ -147,9 +147,10 @@ impl TableId {
                     c("z", "z", 1.0),
                     c("z_eq33", "z + 6x0 − 2N_rr/n (eq. 33)", 1.0),
                     c("rr_per_bead", "N_rr/n", 1.0),
+                    c("new_per_rattler", "new contacts per rattler", 1.0),
                     c("divalent_changed", "divalent beads gaining contacts", 1.0),
                     c("unsettled", "rattlers not settled", 1.0),
-                    c("stuck", "of which no rest found", 1.0),
+                    c("max_residual", "largest force residual of a rattler", 1.0),
                 ]);
                 cols
             }
@@ -189,13 +190,13 @@ impl TableId {
         match self {
             TableId::II | TableId::V => {
                 "Definition I: rattlers and their contacts ignored. Definition II: rattlers settled \
-                 onto the frozen backbone one after the other (`isopack_structure::settle_rattlers`: \
-                 a constant random force each, frictionless rigid contacts, until the force lies in \
-                 the cone of three contact normals), each resting on the backbone or on a rattler \
-                 settled before it. z, eq. 33 and N_rr are for definition II; N_rr counts \
-                 rattler–rattler contacts. In this sequential settling each rattler brings \
-                 exactly three contacts of its own, so z^II = z + 6x0 when all settle; eq. 33's \
-                 −2N_rr/n assumes instead that every rattler ends with three contacts in all."
+                 onto the frozen backbone (`isopack_structure::settle_rattlers`: a constant random \
+                 force each, frictionless rigid contacts, overdamped; one by one, then all at once \
+                 for the groups that lean on each other) until every rattler's force residual is \
+                 below 1e-9 of its force. z, eq. 33 and N_rr are for definition II; N_rr counts \
+                 rattler–rattler contacts once. Isostaticity of the frictionless rattlers gives \
+                 3 new contacts per rattler, z^II = z + 6x0; eq. 33's −2N_rr/n assumes instead \
+                 that every rattler ends with three contacts in all."
             }
             TableId::VI => {
                 "Contacts touching a bead of valence c count for c (for both ends). N(c): mean \

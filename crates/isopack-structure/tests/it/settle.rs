@@ -1,7 +1,8 @@
 //! Definition II: rattlers settled onto a frozen backbone, against a
-//! pocket whose resting point is known and against the invariants of the
-//! quasi-static, frictionless limit (no overlap, three supports, the force
-//! in the cone of their normals).
+//! pocket and a leaning pair whose resting points and contact forces are
+//! known in closed form, and against the invariants of the quasi-static,
+//! frictionless limit (no overlap, at least three compressive contacts
+//! per rattler, each rattler's force balanced by them).
 
 use isopack_core::{Cell, DVec3, Friction, Packing};
 use isopack_structure::{settle_rattlers_under, Backbone, Settled, Threshold};
@@ -64,6 +65,10 @@ fn rattler_comes_to_rest_in_a_pocket() {
     let mut supports: Vec<u32> = settled.contacts.iter().map(|&(_, q)| q).collect();
     supports.sort();
     assert_eq!(supports, vec![0, 1, 2]);
+    // Three equal reactions carry the unit weight: 3λ·√(1 − R²) = 1.
+    for &f in &settled.forces {
+        assert!((3.0 * f * (1.0 - radius * radius).sqrt() - 1.0).abs() < 1e-9);
+    }
     assert_eq!(settled.valence, vec![1, 1, 1, 3]);
     assert_eq!(settled.rattler_pairs, 0);
     // z^II = 2·3/4 and x3 = 1/4, x1 = 3/4.
@@ -72,10 +77,12 @@ fn rattler_comes_to_rest_in_a_pocket() {
     assert_eq!((x[1], x[3]), (0.75, 0.25));
 }
 
-/// A second rattler dropped onto the first one (fixed before it) in a
-/// pocket of its own: it rests on the first, which is counted in N_rr.
+/// A second rattler dropped onto the first one, which rests in a pocket:
+/// the first is pushed by the second (N_rr = 1) and both rest, with three
+/// new contacts per rattler in all (the isostatic count: 6 contacts for
+/// 2 × 3 degrees of freedom).
 #[test]
-fn a_fixed_rattler_supports_the_next() {
+fn a_rattler_supports_another() {
     let centre = DVec3::new(5.0, 5.0, 5.0);
     let radius = 1.2 / 3f64.sqrt();
     let mut beads: Vec<DVec3> = (0..3)
@@ -85,22 +92,133 @@ fn a_fixed_rattler_supports_the_next() {
         })
         .collect();
     // Rattler 3 lands in the pocket; two frozen beads beside its resting
-    // point make, with it, a pocket for rattler 4 above.
+    // point make, with it, a pocket for rattler 6 above.
     let top = centre + DVec3::Z * (1.0 - radius * radius).sqrt();
     beads.push(centre + DVec3::new(0.02, 0.01, 1.2));
-    beads.push(top + DVec3::new(0.9, 0.0, 0.0));
-    beads.push(top + DVec3::new(0.45, 0.78, 0.0));
+    beads.push(top + DVec3::new(0.9, 0.0, 0.3));
+    beads.push(top + DVec3::new(0.45, 0.78, 0.3));
     let apex = (top + beads[4] + beads[5]) / 3.0;
     beads.push(apex + DVec3::new(0.01, -0.02, 2.0));
     let p = packing_at(DVec3::splat(12.0), &beads);
     let bb = backbone(7, &[3, 6]);
     let settled = settle_rattlers_under(&p, &bb, |_| -DVec3::Z, 1000).expect("settles");
     assert!(settled.unsettled.is_empty(), "{:?}", settled.unsettled);
-    assert!(settled.contacts.contains(&(6, 3)), "{:?}", settled.contacts);
+    assert!(settled.contacts.contains(&(3, 6)), "{:?}", settled.contacts);
     assert_eq!(settled.rattler_pairs, 1);
-    // Each rattler brings three contacts: N^II = 6, rattler 3 has four.
-    assert_eq!(settled.valence[3], 4);
-    assert_eq!(settled.valence.iter().sum::<u32>(), 12);
+    assert_eq!(settled.contacts.len(), 6, "{:?}", settled.contacts);
+    assert_balanced(&p, &settled, &bb.rattlers, |_| -DVec3::Z);
+}
+
+/// Two rattlers that lean on each other: A rests on three frozen beads
+/// and on B, B on two frozen beads and on A, and neither force lies in the
+/// cone of its own frozen beads' normals (so neither can rest without the
+/// other, and one-by-one settling leaves both waiting). Built from its
+/// resting state: A at the origin, B at x̂, B's frozen normals (0, ±1, 1)/√2
+/// and force −(1, 0, 1)/√2, so B's reactions are λ_AB = 1/√2 and 1/2 on
+/// each frozen bead; A's frozen normals (0, ±1, 1)/√2 and (1, 0, 2)/√5
+/// with reaction 1/2 on the last and μ on the first two, μ fixed by a unit
+/// force on A. Started 0.05 a away, both must return there.
+#[test]
+fn leaning_rattlers_settle_together() {
+    let s2 = 2f64.sqrt();
+    let lambda_ab = 1.0 / s2;
+    let (up_y, down_y) = (
+        DVec3::new(0.0, 1.0, 1.0) / s2,
+        DVec3::new(0.0, -1.0, 1.0) / s2,
+    );
+    let back = DVec3::new(1.0, 0.0, 2.0) / 5f64.sqrt();
+    // f_A = λ_AB x̂ − μ(n1 + n2) − ½ n3 with |f_A| = 1: n1 + n2 = √2 ẑ.
+    let rest_x = lambda_ab - 0.5 * back.x;
+    let mu = ((1.0 - rest_x * rest_x).sqrt() - 0.5 * back.z) / s2;
+    assert!(mu > 0.0);
+    let force_a = DVec3::new(rest_x, 0.0, -(mu * s2 + 0.5 * back.z));
+    let force_b = -DVec3::new(1.0, 0.0, 1.0) / s2;
+    let (a_rest, b_rest) = (DVec3::splat(5.0), DVec3::new(6.0, 5.0, 5.0));
+    let frozen_a = [up_y, down_y, back];
+    let frozen_b = [up_y, down_y];
+    // The premise: neither rattler's force is held by its frozen beads.
+    assert!(!in_cone(-force_a, &frozen_a) && -force_b.x > 0.0);
+    let mut beads: Vec<DVec3> = frozen_a.iter().map(|&n| a_rest - n).collect();
+    beads.extend(frozen_b.iter().map(|&n| b_rest - n));
+    beads.push(a_rest + DVec3::new(-0.03, 0.02, 0.04));
+    beads.push(b_rest + DVec3::new(0.04, -0.01, 0.03));
+    let p = packing_at(DVec3::splat(10.0), &beads);
+    let bb = backbone(7, &[5, 6]);
+    let force = |b: u32| if b == 5 { force_a } else { force_b };
+    let settled = settle_rattlers_under(&p, &bb, force, 1000).expect("settles");
+    assert!(settled.unsettled.is_empty(), "{:?}", settled.unsettled);
+    for (b, expected) in [(5, a_rest), (6, b_rest)] {
+        let rest = position(&p, &settled, b, expected);
+        assert!((rest - expected).length() < 1e-9, "{b} at {rest}");
+    }
+    let expected = [
+        ((5, 0), mu),
+        ((5, 1), mu),
+        ((5, 2), 0.5),
+        ((5, 6), lambda_ab),
+        ((6, 3), 0.5),
+        ((6, 4), 0.5),
+    ];
+    let mut got: Vec<((u32, u32), f64)> = settled
+        .contacts
+        .iter()
+        .copied()
+        .zip(settled.forces.iter().copied())
+        .collect();
+    got.sort_by_key(|&(pair, _)| pair);
+    assert_eq!(got.len(), expected.len(), "{got:?}");
+    for ((pair, f), (want, w)) in got.into_iter().zip(expected) {
+        assert_eq!(pair, want);
+        assert!((f - w).abs() < 1e-9, "{pair:?}: {f} against {w}");
+    }
+    assert_eq!(settled.rattler_pairs, 1);
+}
+
+/// Whether `v` is a non-negative combination of three independent
+/// `normals` (Cramer's rule).
+fn in_cone(v: DVec3, normals: &[DVec3; 3]) -> bool {
+    let [a, b, c] = *normals;
+    let det = a.dot(b.cross(c));
+    [v.dot(b.cross(c)), a.dot(v.cross(c)), a.dot(b.cross(v))]
+        .iter()
+        .all(|&x| x / det >= 0.0)
+}
+
+/// Every rattler touches its contacts (distance a), has at least three of
+/// them, each compressive, and their forces balance its own, |f + Σ λ n|
+/// < 1e-8 |f|; no bead overlaps a rattler.
+fn assert_balanced(p: &Packing, settled: &Settled, rattlers: &[u32], force: impl Fn(u32) -> DVec3) {
+    let s = &settled.s;
+    let mut balance: Vec<DVec3> = rattlers.iter().map(|&r| force(r).normalize()).collect();
+    let mut count = vec![0; rattlers.len()];
+    let slot = |b: u32| rattlers.iter().position(|&r| r == b);
+    for (&(a, b), &f) in settled.contacts.iter().zip(&settled.forces) {
+        assert!(f > 0.0, "contact {a}-{b} pulls: {f}");
+        let branch = p.cell.separation(s[b as usize], s[a as usize]);
+        assert!(
+            (branch.length() - 1.0).abs() < 1e-9,
+            "{a}-{b} at {}",
+            branch.length()
+        );
+        for (bead, sign) in [(a, 1.0), (b, -1.0)] {
+            if let Some(k) = slot(bead) {
+                balance[k] += sign * f * branch.normalize();
+                count[k] += 1;
+            }
+        }
+    }
+    for (k, &r) in rattlers.iter().enumerate() {
+        assert!(count[k] >= 3, "rattler {r} has {} contacts", count[k]);
+        assert!(
+            balance[k].length() < 1e-8,
+            "rattler {r} unbalanced by {}",
+            balance[k]
+        );
+        for b in (0..p.n()).filter(|&b| b != r as usize) {
+            let d = p.cell.separation(s[r as usize], s[b]).length();
+            assert!(d > 1.0 - 1e-9, "rattler {r} overlaps {b} (distance {d})");
+        }
+    }
 }
 
 /// FCC of 4·3³ beads, nearest distance 1.15 a, with `holes` emptied and a
@@ -119,14 +237,14 @@ fn caged(holes: &[usize], offsets: &[DVec3]) -> (Packing, Vec<u32>) {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
-    /// Whatever the forces: no overlap created, every settled rattler on
-    /// at least three beads with its force in the cone of their normals,
-    /// and three new contacts per settled rattler (so z^II = z + 6x0).
+    /// Whatever the forces, and with neighbouring holes (rattlers that
+    /// lean on each other): every rattler settles, without overlap, on at
+    /// least three compressive contacts that balance its force.
     #[test]
-    fn settled_rattlers_rest_without_overlap(
-        holes in proptest::collection::btree_set(0usize..108, 1..8),
-        dirs in proptest::collection::vec((-1.0..1.0f64, 0.0..std::f64::consts::TAU), 8),
-        offs in proptest::collection::vec((-0.05..0.05f64, -0.05..0.05f64, -0.05..0.05f64), 8),
+    fn settled_rattlers_rest_on_balanced_contacts(
+        holes in proptest::collection::btree_set(0usize..32, 1..10),
+        dirs in proptest::collection::vec((-1.0..1.0f64, 0.0..std::f64::consts::TAU), 10),
+        offs in proptest::collection::vec((-0.05..0.05f64, -0.05..0.05f64, -0.05..0.05f64), 10),
     ) {
         let holes: Vec<usize> = holes.into_iter().collect();
         let offsets: Vec<DVec3> = offs.iter().map(|&(x, y, z)| DVec3::new(x, y, z)).collect();
@@ -139,32 +257,7 @@ proptest! {
         };
         let bb = backbone(p.n(), &rattlers);
         let settled = settle_rattlers_under(&p, &bb, force, 10_000).expect("settles");
-        let moved = Packing { beads: isopack_core::Beads::at_rest(settled.s.clone()), ..p.clone() };
-        for &r in &rattlers {
-            for b in 0..p.n() {
-                if b != r as usize {
-                    let d = moved.cell.separation(moved.beads.s[r as usize], moved.beads.s[b]).length();
-                    prop_assert!(d > 1.0 - 1e-9, "rattler {} overlaps {} (distance {})", r, b, d);
-                }
-            }
-        }
-        let settled_count = rattlers.len() - settled.unsettled.len();
-        prop_assert_eq!(settled.contacts.len(), 3 * settled_count);
-        for &r in rattlers.iter().filter(|r| !settled.unsettled.contains(r)) {
-            let normals: Vec<DVec3> = settled.contacts.iter()
-                .filter(|&&(a, _)| a == r)
-                .map(|&(_, q)| -moved.cell.separation(moved.beads.s[r as usize], moved.beads.s[q as usize]))
-                .collect();
-            prop_assert_eq!(normals.len(), 3);
-            for n in &normals {
-                prop_assert!((n.length() - 1.0).abs() < 1e-9, "support at {}", n.length());
-            }
-            // −f = Σ λ n with λ ≥ 0 (Cramer's rule on the three normals).
-            let (a, b, c) = (normals[0], normals[1], normals[2]);
-            let g = -force(r);
-            let det = a.dot(b.cross(c));
-            let lambda = [g.dot(b.cross(c)) / det, a.dot(g.cross(c)) / det, a.dot(b.cross(g)) / det];
-            prop_assert!(lambda.iter().all(|&l| l > -1e-9), "force outside the cone: {:?}", lambda);
-        }
+        prop_assert!(settled.unsettled.is_empty(), "{:?}", settled.unsettled);
+        assert_balanced(&p, &settled, &rattlers, force);
     }
 }

@@ -18,12 +18,17 @@
 //! - at rest when the force lies in the cone of the contact normals
 //!   (generically three), found by projecting it onto that cone.
 //!
-//! Rattlers are settled one after the other (increasing index). A moving
-//! rattler treats every other bead as a rigid obstacle; it is fixed only
+//! Rattlers are first settled one after the other (increasing index). A
+//! moving rattler treats every other bead as a rigid obstacle; it is fixed
 //! when all of its supports are backbone beads or rattlers already fixed.
 //! One resting against a rattler not yet fixed waits for the next pass;
-//! passes repeat until every rattler is fixed or a pass changes nothing
-//! (those left are reported as unsettled, never counted as settled).
+//! passes repeat until every rattler is fixed or a pass changes nothing.
+//! Groups of rattlers that lean on each other are left waiting by this
+//! pass; the group settling of [`joint`] then moves every rattler at once
+//! from there (those at rest stay, the waiting ones find their rest
+//! together), and its contacts and forces are the result.
+
+mod joint;
 
 use isopack_core::{Cell, DVec3, Packing, ParamError};
 
@@ -45,6 +50,8 @@ const EPS: f64 = 1e-12;
 const REST: f64 = 1e-10;
 /// Passes over the rattlers waiting for a support to be fixed.
 const MAX_PASSES: usize = 64;
+/// Steps of the group settling ([`joint`]) before it gives up.
+const MAX_STEPS: usize = 100_000;
 
 /// Parameters of [`settle_rattlers`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -70,20 +77,23 @@ impl SettleParams {
 pub struct Settled {
     /// Fractional positions after settling (backbone beads unchanged).
     pub s: Vec<DVec3>,
-    /// The new contacts, `(rattler, support)`, in the order made.
+    /// The new contacts, `(rattler, other bead)`; a contact between two
+    /// rattlers appears once.
     pub contacts: Vec<(u32, u32)>,
+    /// The normal force of each contact, in units of the force applied to
+    /// a rattler (compressive, > 0).
+    pub forces: Vec<f64>,
     /// Contacts per bead under definition II: the backbone's contacts
     /// (definition I) plus the new ones, counted at both ends.
     pub valence: Vec<u32>,
     /// New contacts between two rattlers (N_rr of eq. 33).
     pub rattler_pairs: usize,
-    /// Rattlers that found no resting position (kept where they stopped,
-    /// with no contact counted): those resting against a rattler that was
-    /// never fixed, and the `stuck` ones.
+    /// Rattlers not at rest when the step budget ran out (force residual
+    /// above 1e-9 of the applied force); their contacts are counted.
     pub unsettled: Vec<u32>,
-    /// Of the unsettled, those whose path itself ended without a rest (the
-    /// segment budget spent, or a degenerate contact set).
-    pub stuck: Vec<u32>,
+    /// The largest force residual |f + Σ λ n| of a rattler, relative to its
+    /// applied force.
+    pub max_residual: f64,
 }
 
 impl Settled {
@@ -149,44 +159,24 @@ pub fn settle_rattlers_under(
         fixed: backbone.in_backbone.clone(),
         images: packing.cell.lengths().min_element() < 2.0 * GATHER + 1.0,
     };
-    let mut valence = backbone.valence.clone();
-    let mut contacts = Vec::new();
-    let mut pending: Vec<(u32, DVec3)> = backbone.rattlers.iter().copied().zip(forces).collect();
-    let mut stuck = Vec::new();
-    for _ in 0..MAX_PASSES {
-        let mut waiting = Vec::new();
-        let mut changed = false;
-        for &(b, force) in &pending {
-            let before = world.r[b as usize];
-            match world.settle_one(b as usize, force, max_events) {
-                Outcome::Rest(supports) => {
-                    world.fixed[b as usize] = true;
-                    for &q in &supports {
-                        valence[b as usize] += 1;
-                        valence[q] += 1;
-                        contacts.push((b, q as u32));
-                    }
-                    changed = true;
-                }
-                outcome => {
-                    changed |= (world.r[b as usize] - before).length() > EPS;
-                    stuck.retain(|&s| s != b);
-                    if outcome == Outcome::Stuck {
-                        stuck.push(b);
-                    }
-                    waiting.push((b, force));
-                }
-            }
-        }
-        pending = waiting;
-        if pending.is_empty() || !changed {
-            break;
-        }
+    world.settle_one_by_one(&backbone.rattlers, &forces, max_events);
+    let rest = joint::Group {
+        cell: packing.cell,
+        r: &mut world.r,
+        frozen: &backbone.in_backbone,
+        moving: &backbone.rattlers,
+        forces: &forces,
     }
-    let in_backbone = &backbone.in_backbone;
-    let rattler_pairs = contacts
+    .relax(MAX_STEPS);
+    let mut valence = backbone.valence.clone();
+    for &(rattler, other, _) in &rest.contacts {
+        valence[rattler as usize] += 1;
+        valence[other as usize] += 1;
+    }
+    let rattler_pairs = rest
+        .contacts
         .iter()
-        .filter(|&&(_, q)| !in_backbone[q as usize])
+        .filter(|&&(_, other, _)| !backbone.in_backbone[other as usize])
         .count();
     Ok(Settled {
         s: world
@@ -194,11 +184,18 @@ pub fn settle_rattlers_under(
             .iter()
             .map(|&r| Cell::wrap(world.cell.to_frac(r)))
             .collect(),
-        contacts,
+        contacts: rest.contacts.iter().map(|&(a, b, _)| (a, b)).collect(),
+        forces: rest.contacts.iter().map(|&(_, _, f)| f).collect(),
         valence,
         rattler_pairs,
-        unsettled: pending.into_iter().map(|(b, _)| b).collect(),
-        stuck,
+        unsettled: backbone
+            .rattlers
+            .iter()
+            .zip(&rest.residual)
+            .filter(|&(_, &x)| x > joint::REST)
+            .map(|(&b, _)| b)
+            .collect(),
+        max_residual: rest.residual.iter().copied().fold(0.0, f64::max),
     })
 }
 
@@ -225,17 +222,6 @@ fn random_direction(seed: u64, bead: u32) -> DVec3 {
 struct Obstacle {
     bead: usize,
     centre: DVec3,
-}
-
-/// How one rattler's motion ended.
-#[derive(Debug, PartialEq)]
-enum Outcome {
-    /// At rest on these fixed beads.
-    Rest(Vec<usize>),
-    /// At rest, but against a rattler not yet fixed.
-    Waiting,
-    /// No rest found: segment budget spent or degenerate contacts.
-    Stuck,
 }
 
 /// The beads' real positions during the settling.
@@ -320,6 +306,26 @@ fn roots(a: f64, b: f64, k: f64) -> [Option<f64>; 2] {
 }
 
 impl World {
+    /// The one-by-one pass (module doc): moves the rattlers, marking those
+    /// that rest on fixed beads as fixed.
+    fn settle_one_by_one(&mut self, rattlers: &[u32], forces: &[DVec3], max_events: usize) {
+        let mut pending: Vec<(u32, DVec3)> =
+            rattlers.iter().copied().zip(forces.to_vec()).collect();
+        for _ in 0..MAX_PASSES {
+            let mut changed = false;
+            pending.retain(|&(b, force)| {
+                let before = self.r[b as usize];
+                let fixed = self.settle_one(b as usize, force, max_events);
+                self.fixed[b as usize] = fixed;
+                changed |= fixed || (self.r[b as usize] - before).length() > EPS;
+                !fixed
+            });
+            if pending.is_empty() || !changed {
+                break;
+            }
+        }
+    }
+
     /// Beads (not `b`) within GATHER of `p`, at the images nearest `p`.
     fn gather(&self, b: usize, p: DVec3) -> Vec<Obstacle> {
         let lengths = self.cell.lengths();
@@ -344,9 +350,9 @@ impl World {
     }
 
     /// Moves rattler `b` under the constant unit force `f` until it rests
-    /// on fixed beads, or stops against a rattler not yet fixed, or runs
-    /// out of segments (it stays where it stopped).
-    fn settle_one(&mut self, b: usize, f: DVec3, max_events: usize) -> Outcome {
+    /// on fixed beads (true), or stops against a rattler not yet fixed, or
+    /// runs out of segments (false; it stays where it stopped).
+    fn settle_one(&mut self, b: usize, f: DVec3, max_events: usize) -> bool {
         let mut p = self.r[b];
         for _ in 0..max_events {
             let obstacles = self.gather(b, p);
@@ -362,12 +368,7 @@ impl World {
             let (v, active) = project_onto_tangent_cone(f, &normals);
             if v.length() <= REST {
                 self.r[b] = p;
-                let supports: Vec<usize> = active.iter().map(|&k| touching[k].bead).collect();
-                return if supports.iter().all(|&q| self.fixed[q]) {
-                    Outcome::Rest(supports)
-                } else {
-                    Outcome::Waiting
-                };
+                return active.iter().all(|&k| self.fixed[touching[k].bead]);
             }
             let active: Vec<Obstacle> = active.iter().map(|&k| touching[k]).collect();
             let Some((path, release, end)) = path_of(p, f, v, &active) else {
@@ -386,7 +387,7 @@ impl World {
             p = path.at(t);
         }
         self.r[b] = p;
-        Outcome::Stuck
+        false
     }
 }
 
