@@ -1,6 +1,6 @@
 //! Coordination and force statistics of the backbone (Tables II–VI).
 
-use isopack_core::Packing;
+use isopack_core::{ContactRecord, Packing};
 use serde::Serialize;
 
 use crate::{reduced_moment, Backbone, ContactMotifs, ForceSplit, StructureError, Threshold};
@@ -156,20 +156,28 @@ pub(crate) fn contact_distribution(valence: &[u32]) -> Vec<f64> {
 
 fn by_valence(packing: &Packing, backbone: &Backbone, reference: f64) -> Vec<ValenceForces> {
     let max = backbone.valence.iter().copied().max().unwrap_or(0);
+    let records: Vec<&ContactRecord> = backbone
+        .contacts
+        .iter()
+        .map(|&c| &packing.contacts[c])
+        .collect();
     (1..=max)
-        .map(|valence| {
-            let touching = backbone
-                .contacts
-                .iter()
-                .map(|&c| &packing.contacts[c])
-                .filter(|r| {
-                    backbone.valence[r.i as usize] == valence
-                        || backbone.valence[r.j as usize] == valence
-                });
-            ValenceForces {
-                valence,
-                forces: ForceSplit::new(touching, reference),
-            }
-        })
+        .map(|valence| ValenceForces::of(&records, &backbone.valence, valence, reference))
         .collect()
+}
+
+impl ValenceForces {
+    /// The [`ForceSplit`] (at `reference` = ⟨N⟩) of the `contacts` touching
+    /// a bead of valence `valence`, the valence of bead b being
+    /// `valences[b]` (a contact counts for both ends' valences).
+    pub fn of(contacts: &[&ContactRecord], valences: &[u32], valence: u32, reference: f64) -> Self {
+        let touching = contacts
+            .iter()
+            .copied()
+            .filter(|r| valences[r.i as usize] == valence || valences[r.j as usize] == valence);
+        ValenceForces {
+            valence,
+            forces: ForceSplit::new(touching, reference),
+        }
+    }
 }

@@ -100,12 +100,16 @@ pub fn run_from_dumps(args: FiguresFromDumpsArgs) -> anyhow::Result<()> {
     }
     let samples: Vec<FigureSample<'_>> = loaded
         .iter()
-        .map(|l| FigureSample {
-            state: l.state,
-            n: l.packing.n(),
-            index: l.index,
-            packing: &l.packing,
-            analysis: &l.analysis,
+        // The dumps of reproduce-table-iv: sample k has seed 1 + k.
+        .map(|l| {
+            FigureSample::new(
+                l.state,
+                l.packing.n(),
+                l.index,
+                1 + l.index as u64,
+                &l.packing,
+                &l.analysis,
+            )
         })
         .collect();
     let mut report = String::new();

@@ -1,8 +1,9 @@
 //! Figs. 4 and 6–9: the gap-dependent coordination z(h), the number of
 //! neighbours per bead closer than a gap h (definition I: all beads;
-//! definition III: the backbone), and its power laws z(h) = B + A h^β
-//! (eq. 32), fitted sample by sample with B = z(0) of the definition (z for
-//! I, z* for III; the paper's fitted B are "a little smaller").
+//! II: all beads, rattlers settled onto the backbone; III: the backbone),
+//! and its power laws z(h) = B + A h^β (eq. 32), fitted sample by sample
+//! with B = z(0) of the definition (z for I, z^II(0) for II, z* for III;
+//! the paper's fitted B are "a little smaller").
 
 use isopack_analysis::Stat;
 use isopack_plot::{Axis, Figure, Legend, Mark, Series};
@@ -20,30 +21,38 @@ const FIT_FROM: f64 = 1e-4;
 /// "extends to smaller and smaller h values as κ increases").
 const FIG4_FIT_FROM: f64 = 1e-3;
 
-/// Definitions of z(h) that exist (II, rattlers fixed onto the backbone,
-/// does not yet).
+/// The paper's three definitions of z(h).
 #[derive(Clone, Copy, PartialEq)]
 enum Definition {
     /// Definition I, all beads; offset z = 2N_c/n.
     AllBeads,
+    /// Definition II, all beads with the rattlers settled onto the
+    /// backbone; offset z^II(0), the contacts after settling.
+    Settled,
     /// Definition III, backbone beads only; offset z*.
     Backbone,
 }
 
 impl Definition {
     /// B of eq. 32: z(0) of the definition, from the backbone metrics.
-    fn offset(self, s: &FigureSample<'_>) -> f64 {
+    fn offset(self, s: &FigureSample<'_>) -> anyhow::Result<f64> {
         let m = &s.analysis.metrics;
-        match self {
+        Ok(match self {
             Definition::AllBeads => m.z,
+            Definition::Settled => s.settled()?.1,
             Definition::Backbone => m.z_star.unwrap_or(0.0),
-        }
+        })
     }
 
     fn z(self, s: &FigureSample<'_>, gaps: &[f64]) -> anyhow::Result<Vec<f64>> {
-        let selection =
-            (self == Definition::Backbone).then_some(s.analysis.backbone.in_backbone.as_slice());
-        Ok(gap_coordination(s.packing, gaps, selection)?)
+        Ok(match self {
+            Definition::AllBeads => gap_coordination(s.packing, gaps, None)?,
+            Definition::Settled => gap_coordination(&s.settled()?.0, gaps, None)?,
+            Definition::Backbone => {
+                let backbone = s.analysis.backbone.in_backbone.as_slice();
+                gap_coordination(s.packing, gaps, Some(backbone))?
+            }
+        })
     }
 }
 
@@ -81,7 +90,7 @@ fn excess(
     let mut curves = Vec::new();
     let (mut betas, mut prefactors) = (Vec::new(), Vec::new());
     for s in samples {
-        let offset = definition.offset(s);
+        let offset = definition.offset(s)?;
         let z = definition.z(s, gaps)?;
         // A sample whose z(h) never exceeds B in the range (an empty
         // backbone in a small test packing) has no fit; the others count.
@@ -161,23 +170,26 @@ pub(super) fn figure_4(samples: &[&FigureSample<'_>]) -> anyhow::Result<Drawn> {
     let gaps = log_grid(1e-6, 1.0, 10);
     let range = (FIG4_FIT_FROM, fit_to);
     let one = excess(samples, Definition::AllBeads, &gaps, range)?;
+    let two = excess(samples, Definition::Settled, &gaps, range)?;
     let three = excess(samples, Definition::Backbone, &gaps, range)?;
     let paper = Series::new(
         "paper: z^III − z* = 11 h^0.6",
         Mark::Dashed,
         [1e-6, 1.0].map(|h: f64| (h, 11.0 * h.powf(0.6))),
     );
-    let figure = log_log("Fig. 4: A, z(h) − B", &[&one, &three])?
+    let figure = log_log("Fig. 4: A, z(h) − B", &[&one, &two, &three])?
         .with(one.series("A, z^I − z"))
+        .with(two.series("A, z^II − z^II(0)"))
         .with(three.series("A, z^III − z*"))
         .with(paper);
     let rows = vec![
         fit_row("A", "I", &one, 0.6),
+        fit_row("A", "II", &two, 0.6),
         fit_row("A", "III", &three, 0.6),
     ];
     let summary = format!(
         "Fig. 4: z(h) of A, fitted on {FIG4_FIT_FROM} ≤ h/a ≤ {fit_to} sample by \
-         sample (B = z for I, z* for III). The paper: all definitions grow as \
+         sample (B = z for I, z^II(0) for II, z* for III). The paper: all definitions grow as \
          z(0) + C h^0.6 up to h ≈ 0.3a, z^III with C = 11.\n\n{}",
         fit_table(&rows)
     );
@@ -194,8 +206,8 @@ fn paper_fit(state: State) -> (f64, f64, f64) {
     }
 }
 
-/// Figs. 7 (D), 8 (B), 9 (C): z^I(h) − z with its fit and the paper's
-/// slope β_I; z^III(h) − z* beside it where the paper has z^II(h) − z^II(0).
+/// Figs. 7 (D), 8 (B), 9 (C): z^I(h) − z and z^II(h) − z^II(0) with their
+/// fits and the paper's slopes β_I, β_II.
 pub(super) fn figure_7_to_9(
     number: u32,
     state: State,
@@ -204,24 +216,20 @@ pub(super) fn figure_7_to_9(
     let (beta_i, beta_ii, fit_to) = paper_fit(state);
     let gaps = log_grid(1e-6, 1.0, 10);
     let one = excess(samples, Definition::AllBeads, &gaps, (FIT_FROM, fit_to))?;
-    let three = excess(samples, Definition::Backbone, &gaps, (FIT_FROM, fit_to))?;
-    let figure = log_log(
-        &format!("Fig. {number}: {state}, z(h) − B"),
-        &[&one, &three],
-    )?
-    .with(one.series(&format!("{state}, z^I − z")))
-    .with(three.series(&format!("{state}, z^III − z*")))
-    .with(one.slope_line(&format!("paper slope β_I = {beta_i}"), beta_i, fit_to))
-    .with(three.slope_line(&format!("paper slope β_II = {beta_ii}"), beta_ii, fit_to));
+    let two = excess(samples, Definition::Settled, &gaps, (FIT_FROM, fit_to))?;
+    let figure = log_log(&format!("Fig. {number}: {state}, z(h) − B"), &[&one, &two])?
+        .with(one.series(&format!("{state}, z^I − z")))
+        .with(two.series(&format!("{state}, z^II − z^II(0)")))
+        .with(one.slope_line(&format!("paper slope β_I = {beta_i}"), beta_i, fit_to))
+        .with(two.slope_line(&format!("paper slope β_II = {beta_ii}"), beta_ii, fit_to));
     let rows = vec![
         fit_row(&state.to_string(), "I", &one, beta_i),
-        fit_row(&state.to_string(), "III (paper: II)", &three, beta_ii),
+        fit_row(&state.to_string(), "II", &two, beta_ii),
     ];
     let summary = format!(
         "Fig. {number}: z(h) of {state}, fitted on {FIT_FROM} ≤ h/a ≤ {fit_to} \
-         (the paper's power-law range) sample by sample. Definition II does \
-         not exist yet: z^III (backbone only) stands beside the paper's \
-         β_II, which it need not equal.\n\n{}",
+         (the paper's power-law range) sample by sample, B = z for I and \
+         z^II(0) for II.\n\n{}",
         fit_table(&rows)
     );
     Ok(Drawn { figure, summary })
@@ -266,16 +274,16 @@ fn fit_table(rows: &[Vec<String>]) -> String {
     )
 }
 
-/// Fig. 6: z(h) on linear axes for A–D (the paper: z^II; here z^I).
+/// Fig. 6: z^II(h) on linear axes for A–D.
 pub(super) fn figure_6<'s, 'a>(
     wanted: &[(State, Option<usize>)],
     of: &dyn Fn(State) -> Vec<&'s FigureSample<'a>>,
 ) -> anyhow::Result<Drawn> {
     let gaps: Vec<f64> = (0..=100).map(|k| k as f64 * 0.002).collect();
     let mut figure = Figure::new(
-        "Fig. 6: z^I(h), neighbours closer than h",
+        "Fig. 6: z^II(h), neighbours closer than h",
         Axis::linear("h/a", 0.0, 0.2)?,
-        Axis::linear("z^I(h)", 0.0, 12.0)?,
+        Axis::linear("z^II(h)", 0.0, 12.0)?,
     )
     .legend_at(Legend::LowerRight);
     let mut rows = Vec::new();
@@ -283,27 +291,37 @@ pub(super) fn figure_6<'s, 'a>(
         let samples = of(state);
         let curves = samples
             .iter()
-            .map(|s| Definition::AllBeads.z(s, &gaps))
+            .map(|s| Definition::Settled.z(s, &gaps))
             .collect::<anyhow::Result<Vec<_>>>()?;
         let mean = band(&curves);
         let at = |h: f64| mean[(h / 0.002).round() as usize];
+        // z^II(0) from the contacts: the settled rattlers' gaps are ±1e-16.
+        let contacts = samples
+            .iter()
+            .map(|s| Definition::Settled.offset(s))
+            .collect::<anyhow::Result<Vec<_>>>()?;
         rows.push(vec![
             state.to_string(),
-            pm(at(0.0), 3),
+            Stat::of(&contacts).map_or("—".into(), |z| pm(z, 3)),
             pm(at(0.02), 3),
             pm(at(0.04), 3),
             pm(at(0.2), 3),
         ]);
         let points = gaps.iter().zip(&mean).map(|(&h, z)| (h, z.mean));
-        figure = figure.with(Series::new(&format!("{state}, z^I"), Mark::Line, points));
+        figure = figure.with(Series::new(&format!("{state}, z^II"), Mark::Line, points));
     }
     let summary = format!(
-        "Fig. 6: z^I(h) (all beads; the paper draws z^II, rattlers fixed onto \
-         the backbone, which does not exist yet), mean ± std over samples. \
-         The paper: z(h) follows coordination at small h and density from \
+        "Fig. 6: z^II(h) (all beads, rattlers settled onto the backbone), \
+         mean ± std over samples. The paper: z(h) follows coordination at small h and density from \
          h ≈ 0.04a; z^II of B and C cross near h ≈ 0.02a.\n\n{}",
         table(
-            &["state", "z^I(0)", "z^I(0.02a)", "z^I(0.04a)", "z^I(0.2a)"],
+            &[
+                "state",
+                "z^II(0)",
+                "z^II(0.02a)",
+                "z^II(0.04a)",
+                "z^II(0.2a)"
+            ],
             &rows
         )
     );

@@ -6,9 +6,9 @@
 //! Figures: 1 (Φ of A and A' against n^(−1/2)), 2 and 11 (P(f)), 3 and 5
 //! (g(r)), 4 and 6–9 (z(h) and its power laws), 10 (tan α of divalent
 //! beads). Fig. 12 (App. E, stability tests of divalent beads) is not made.
-//! Definition II (rattlers fixed onto the backbone) does not exist yet, so
-//! the curves of definitions I (all beads) and III (backbone only) are
-//! drawn where the paper shows I and II.
+//! z^II (definition II: rattlers fixed onto the backbone by
+//! `isopack_structure::settle_rattlers`, with the sample's seed as in
+//! Tables II and V) is drawn where the paper draws it (Figs. 4, 6–9).
 
 mod density;
 mod dev;
@@ -21,11 +21,13 @@ mod pair;
 mod tests;
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 use anyhow::bail;
 use isopack_analysis::Analysis;
-use isopack_core::Packing;
+use isopack_core::{Beads, Packing};
 use isopack_prep::State;
+use isopack_structure::{settle_rattlers, SettleParams};
 
 pub use dev::{run_from_dumps, FiguresFromDumpsArgs};
 
@@ -41,6 +43,63 @@ pub struct FigureSample<'a> {
     pub packing: &'a Packing,
     /// Its analysis (backbone, definition-I metrics).
     pub analysis: &'a Analysis,
+    /// Seed of definition II's random forces (the sample's seed, as in
+    /// Tables II and V).
+    seed: u64,
+    /// Definition II, made on first use: the packing with its rattlers
+    /// settled, and z^II(0).
+    settled: OnceLock<(Packing, f64)>,
+}
+
+impl<'a> FigureSample<'a> {
+    /// Sample `index` of `state` at `n` beads, made with `seed`.
+    pub fn new(
+        state: State,
+        n: usize,
+        index: usize,
+        seed: u64,
+        packing: &'a Packing,
+        analysis: &'a Analysis,
+    ) -> Self {
+        FigureSample {
+            state,
+            n,
+            index,
+            packing,
+            analysis,
+            seed,
+            settled: OnceLock::new(),
+        }
+    }
+
+    /// Definition II: the packing with its rattlers settled onto the
+    /// backbone, and its coordination z^II(0) (new contacts counted).
+    fn settled(&self) -> anyhow::Result<&(Packing, f64)> {
+        if let Some(done) = self.settled.get() {
+            return Ok(done);
+        }
+        let settled = settle_rattlers(
+            self.packing,
+            &self.analysis.backbone,
+            SettleParams::new(self.seed),
+        )?;
+        let z = settled.z();
+        // The rattlers moved: their old contacts' branches no longer hold.
+        let backbone = &self.analysis.backbone.in_backbone;
+        let contacts = self
+            .packing
+            .contacts
+            .iter()
+            .filter(|c| backbone[c.i as usize] && backbone[c.j as usize])
+            .cloned()
+            .collect();
+        let packing = Packing {
+            beads: Beads::at_rest(settled.s),
+            contacts,
+            ..self.packing.clone()
+        };
+        Ok(self.settled.get_or_init(|| (packing, z)))
+    }
 }
 
 /// The figures this module makes.

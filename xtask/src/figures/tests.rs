@@ -56,12 +56,15 @@ fn every_figure_writes_an_svg_a_png_and_a_csv() {
     let samples: Vec<FigureSample<'_>> = built
         .iter()
         .enumerate()
-        .map(|(index, (state, packing, analysis))| FigureSample {
-            state: *state,
-            n: packing.n(),
-            index,
-            packing,
-            analysis,
+        .map(|(index, (state, packing, analysis))| {
+            FigureSample::new(
+                *state,
+                packing.n(),
+                index,
+                1 + index as u64,
+                packing,
+                analysis,
+            )
         })
         .collect();
     let out = std::env::temp_dir().join(format!("isopack-figures-test-{}", std::process::id()));

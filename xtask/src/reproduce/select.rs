@@ -234,11 +234,8 @@ fn write_structure_table(
 }
 
 fn figure_samples(ensemble: &Ensemble) -> impl Iterator<Item = FigureSample<'_>> {
-    ensemble.samples.iter().map(|s| FigureSample {
-        state: s.state,
-        n: s.n,
-        index: s.index,
-        packing: &s.packing,
-        analysis: &s.analysis,
-    })
+    ensemble
+        .samples
+        .iter()
+        .map(|s| FigureSample::new(s.state, s.n, s.index, s.seed, &s.packing, &s.analysis))
 }

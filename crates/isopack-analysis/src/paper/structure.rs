@@ -305,11 +305,13 @@ pub const TABLE_V: [PaperRow; 6] = [
 /// Table VI: friction mobilisation of B, C and D; superscripts (2), (3) are
 /// the keys' suffixes `_2`, `_3` (contacts of beads with 2 or 3 contacts);
 /// N2, N3: their mean normal force in a²P. B's divalent columns are "n.d."
-/// (no divalent bead) and absent here.
+/// (no divalent bead) and absent here. Beside our definition-I row (the
+/// backbone's contacts and valences); see `tables::measure` for the
+/// definition-II row.
 pub const TABLE_VI: [PaperRow; 3] = [
     PaperRow {
         state: "B",
-        variant: Whole,
+        variant: Def(I),
         values: &[
             ("X1", v(0.42)),
             ("M1", v(0.016)),
@@ -322,7 +324,7 @@ pub const TABLE_VI: [PaperRow; 3] = [
     },
     PaperRow {
         state: "C",
-        variant: Whole,
+        variant: Def(I),
         values: &[
             ("X1", v(0.41)),
             ("M1", v(0.14)),
@@ -339,7 +341,7 @@ pub const TABLE_VI: [PaperRow; 3] = [
     },
     PaperRow {
         state: "D",
-        variant: Whole,
+        variant: Def(I),
         values: &[
             ("X1", v(0.41)),
             ("M1", v(0.16)),

@@ -2,10 +2,10 @@
 //! [`Analysis`] (backbone and definition-I metrics), through
 //! isopack-structure's measurements.
 
-use isopack_core::Packing;
+use isopack_core::{ContactRecord, DVec3, Packing};
 use isopack_structure::{
     bond_order, local_environment_fraction, most_frequent_environment, settle_rattlers,
-    BondOrderParams, ForceSplit, SettleParams,
+    BondOrderParams, ForceSplit, SettleParams, Settled, ValenceForces,
 };
 
 use super::{TableId, ENVIRONMENT_CUTOFFS, TABLE_I_CUTOFFS};
@@ -17,9 +17,14 @@ pub type SampleRows = Vec<(Variant, String, f64)>;
 
 /// Half-width of the (Q4, Q6) boxes of Tables VII and VIII.
 const ENVIRONMENT_HALF_WIDTH: f64 = 0.05;
+/// Normal force of a settled rattler's contact per unit of its force in
+/// the settling, in a²P: the paper's "small" random forces, far below the
+/// backbone's force threshold (1e-4 a²P), so that these contacts are weak
+/// and, frictionless, carry no tangential force.
+const SETTLING_FORCE: f64 = 1e-8;
 
 /// Measures one sample of `state` for table `id`. `seed` draws the random
-/// forces of definition II (Tables II, V); the other tables ignore it.
+/// forces of definition II (Tables II, V, VI); the other tables ignore it.
 pub fn measure(
     id: TableId,
     state: &str,
@@ -30,7 +35,7 @@ pub fn measure(
     match id {
         TableId::I => crystalline_order(packing),
         TableId::II | TableId::V => contacts_per_bead(packing, analysis, seed),
-        TableId::VI => Ok(mobilisation(analysis)),
+        TableId::VI => mobilisation(packing, analysis, seed),
         TableId::VII | TableId::VIII => environments(state, packing),
         TableId::AExtra => Ok(a_extra(packing, analysis)),
     }
@@ -67,7 +72,7 @@ fn contacts_per_bead(
     seed: u64,
 ) -> Result<SampleRows, AnalysisError> {
     let m = &analysis.metrics;
-    let settled = settle_rattlers(packing, &analysis.backbone, SettleParams::new(seed))?;
+    let settled = settled(packing, analysis, seed)?;
     let mut rows = SampleRows::new();
     let (one, two) = (
         Variant::Definition(Definition::I),
@@ -107,27 +112,78 @@ fn contacts_per_bead(
     Ok(rows)
 }
 
-fn mobilisation(analysis: &Analysis) -> SampleRows {
-    let m = &analysis.metrics;
-    let w = Variant::Whole;
+fn settled(packing: &Packing, analysis: &Analysis, seed: u64) -> Result<Settled, AnalysisError> {
+    Ok(settle_rattlers(
+        packing,
+        &analysis.backbone,
+        SettleParams::new(seed),
+    )?)
+}
+
+/// Table VI under definitions I (the backbone's contacts and valences) and
+/// II (with the settled rattlers' contacts, of force SETTLING_FORCE × λ
+/// and no tangential force, and the valences after settling), split at the
+/// backbone's ⟨N⟩ in both.
+fn mobilisation(
+    packing: &Packing,
+    analysis: &Analysis,
+    seed: u64,
+) -> Result<SampleRows, AnalysisError> {
+    let backbone = &analysis.backbone;
+    let reference = analysis.metrics.mean_normal_force.unwrap_or(0.0);
+    let settled = settled(packing, analysis, seed)?;
+    let new: Vec<ContactRecord> = settled
+        .contacts
+        .iter()
+        .zip(&settled.forces)
+        .map(|(&(i, j), &f)| ContactRecord {
+            i,
+            j,
+            branch: DVec3::ZERO,
+            normal_force: f * SETTLING_FORCE,
+            tangential: DVec3::ZERO,
+        })
+        .collect();
+    let mut records: Vec<&ContactRecord> = backbone
+        .contacts
+        .iter()
+        .map(|&c| &packing.contacts[c])
+        .collect();
     let mut rows = SampleRows::new();
-    let mut split = |suffix: &str, f: &ForceSplit| {
-        put(&mut rows, w, &format!("X1{suffix}"), f.x1);
-        put(&mut rows, w, &format!("M1{suffix}"), f.m1);
-        put(&mut rows, w, &format!("M2{suffix}"), f.m2);
-        f.mean_normal_force
+    let one = Variant::Definition(Definition::I);
+    split_by_valence(&mut rows, one, &records, &backbone.valence, reference);
+    records.extend(&new);
+    let two = Variant::Definition(Definition::II);
+    split_by_valence(&mut rows, two, &records, &settled.valence, reference);
+    Ok(rows)
+}
+
+/// X1, M1, M2 of all `records` and N, X1, M1, M2 of those touching beads of
+/// valence 2 and 3 (keys `_2`, `_3`).
+fn split_by_valence(
+    rows: &mut SampleRows,
+    variant: Variant,
+    records: &[&ContactRecord],
+    valences: &[u32],
+    reference: f64,
+) {
+    let mut put_split = |suffix: &str, f: &ForceSplit| {
+        put(rows, variant, &format!("X1{suffix}"), f.x1);
+        put(rows, variant, &format!("M1{suffix}"), f.m1);
+        put(rows, variant, &format!("M2{suffix}"), f.m2);
     };
-    split("", &m.forces);
+    put_split("", &ForceSplit::new(records.iter().copied(), reference));
     let mut means = Vec::new();
     for valence in [2, 3] {
-        if let Some(v) = m.by_valence.iter().find(|v| v.valence == valence) {
-            means.push((valence, split(&format!("_{valence}"), &v.forces)));
+        let split = ValenceForces::of(records, valences, valence, reference).forces;
+        if split.contacts > 0 {
+            put_split(&format!("_{valence}"), &split);
+            means.push((valence, split.mean_normal_force));
         }
     }
     for (valence, mean) in means {
-        put(&mut rows, w, &format!("N{valence}"), mean);
+        put(rows, variant, &format!("N{valence}"), mean);
     }
-    rows
 }
 
 fn environments(state: &str, packing: &Packing) -> Result<SampleRows, AnalysisError> {
