@@ -23,9 +23,10 @@
 //!   (Q4, Q6) classification of Tables VII–VIII
 //!   ([`local_environment_fraction`], [`most_frequent_environment`]).
 //! - [`settle_rattlers`]: definition II of Tables II and V (Sec. III E 1),
-//!   rattlers fixed onto the frozen backbone by the exact quasi-static
-//!   limit of the paper's MD (constant random force, frictionless rigid
-//!   contacts), each resting on three contacts.
+//!   rattlers fixed onto the frozen backbone by the quasi-static limit of
+//!   the paper's MD (constant random force, frictionless rigid contacts,
+//!   overdamped), one by one and then all at once, until each rattler's
+//!   contact forces balance its own.
 //!
 //! ```
 //! use isopack_core::{fcc, Beads, ContactRecord, Friction, Material, Packing};
