@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Context;
 use clap::Args;
 use isopack_analysis::{analyse, Analysis, AnalysisParams, Column, RigiditySummary, StateResult};
 use isopack_core::Packing;
-use isopack_structure::{bond_order, BondOrder, BondOrderParams};
+use isopack_structure::{bond_order, BondOrder, BondOrderParams, Threshold};
 use serde_json::{json, Map, Value};
 
 use crate::load::{load, DumpArgs};
@@ -27,11 +28,49 @@ pub struct AnalyseArgs {
     /// h_per_dof, z0, with the full metrics, rigidity, stress and order).
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub measure: MeasureArgs,
+    #[command(flatten)]
+    pub dump: DumpArgs,
+}
+
+/// How each packing is measured: the rattler rule and the rigidity check
+/// (shared by `isopack analyse` and `isopack table`).
+#[derive(Args, Debug, Clone, Copy)]
+pub struct MeasureArgs {
     /// Skip the rigidity check (the costly part: a sparse Cholesky factorisation).
     #[arg(long)]
     pub no_rigidity: bool,
-    #[command(flatten)]
-    pub dump: DumpArgs,
+    /// A contact carries force when its normal force exceeds this, in a²P
+    /// (Sec. III E 1) [default: 1e-4, the paper's]
+    #[arg(long, value_name = "F")]
+    pub force_tolerance: Option<f64>,
+    /// Fewest force-carrying contacts that keep a bead in the backbone
+    /// [default: the paper's, 4 without friction, 2 with]
+    #[arg(long, value_name = "K")]
+    pub min_contacts: Option<usize>,
+}
+
+impl MeasureArgs {
+    /// The analysis these options ask for on `packing`: the paper's rule
+    /// where no option overrides it. A rule out of range is an error
+    /// naming the option.
+    fn params(&self, packing: &Packing) -> anyhow::Result<AnalysisParams> {
+        let mut params = AnalysisParams::default();
+        if self.no_rigidity {
+            params.rigidity = None;
+        }
+        if self.force_tolerance.is_some() || self.min_contacts.is_some() {
+            let paper = Threshold::paper(packing.material.friction());
+            let rule = Threshold::new(
+                self.min_contacts.unwrap_or(paper.min_contacts()),
+                self.force_tolerance.unwrap_or(paper.force_tolerance()),
+            )
+            .context("--min-contacts / --force-tolerance")?;
+            params.threshold = Some(rule);
+        }
+        Ok(params)
+    }
 }
 
 /// One packing's measurements.
@@ -51,7 +90,7 @@ pub fn run(args: &AnalyseArgs) -> anyhow::Result<()> {
     let mut objects = Vec::with_capacity(args.packings.len());
     for path in &args.packings {
         let packing = load(path, &args.dump)?.packing;
-        let m = measure(packing, !args.no_rigidity)
+        let m = measure(packing, &args.measure)
             .map_err(|e| e.context(format!("analysing `{}`", path.display())))?;
         if args.json {
             objects.push(to_json(path, &m));
@@ -69,13 +108,9 @@ pub fn run(args: &AnalyseArgs) -> anyhow::Result<()> {
     output::line(&serde_json::to_string_pretty(&object)?)
 }
 
-/// Analyses `packing` (with the rigidity check when `rigidity`).
-pub fn measure(packing: Packing, rigidity: bool) -> anyhow::Result<Measured> {
-    let mut params = AnalysisParams::default();
-    if !rigidity {
-        params.rigidity = None;
-    }
-    let analysis = analyse(&packing, &params)?;
+/// Analyses `packing` as `options` ask.
+pub fn measure(packing: Packing, options: &MeasureArgs) -> anyhow::Result<Measured> {
+    let analysis = analyse(&packing, &options.params(&packing)?)?;
     let mechanics = Mechanics::of(&packing, &analysis.backbone.in_backbone);
     let order = bond_order(&packing, BondOrderParams::paper(ORDER_CUTOFF))?;
     Ok(Measured {

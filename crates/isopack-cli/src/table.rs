@@ -13,7 +13,7 @@ use isopack_analysis::{RunInfo, RunProvenance, StateResult, TableIv};
 use isopack_io::read_snapshot;
 use isopack_prep::ENGINE_REVISION;
 
-use crate::analyse::measure;
+use crate::analyse::{measure, MeasureArgs};
 use crate::output;
 
 /// Options of `isopack table`.
@@ -24,9 +24,8 @@ pub struct TableArgs {
     /// Print `table-iv.json` instead of Markdown.
     #[arg(long)]
     pub json: bool,
-    /// Skip the rigidity check (no h/N*_f, z0 columns).
-    #[arg(long)]
-    pub no_rigidity: bool,
+    #[command(flatten)]
+    pub measure: MeasureArgs,
     /// Only the snapshots of this many beads (a folder may hold several sizes).
     #[arg(long)]
     pub n: Option<usize>,
@@ -49,7 +48,7 @@ pub fn run(args: &TableArgs) -> anyhow::Result<()> {
         seeds.push(snapshot.provenance.seed);
         sizes.push(snapshot.packing.n());
         kappas.insert(state.clone(), snapshot.packing.material.kappa());
-        let m = measure(snapshot.packing, !args.no_rigidity)
+        let m = measure(snapshot.packing, &args.measure)
             .with_context(|| format!("analysing `{}`", file.display()))?;
         states.entry(state).or_default().push(&m.analysis);
     }

@@ -323,3 +323,28 @@ fn table_bad_folders_are_named() {
     std::fs::write(mixed.join("B-1.isnap"), bytes).unwrap();
     fails_with(&["table", "--n", "32", arg(&mixed)], "B-1.isnap");
 }
+
+/// The rattler rule's options, on the fixture (contact forces N ≈ 0.377
+/// a²P, bead 1's twelve zero): a tolerance above N leaves no
+/// force-carrying contact, so every bead is a rattler; a tolerance below
+/// it is the paper's rule. With 11 contacts required, bead 1's twelve
+/// neighbours (11 force-carrying contacts each) stay; with 12 they go,
+/// and the removal cascades through the whole crystal.
+#[test]
+fn the_rattler_rule_options_move_the_backbone_as_the_crystal_says() {
+    let l = SIDE / 2f64.sqrt();
+    let normal_force = 32.0 * l * l / (60.0 * 2f64.sqrt());
+    let x0 = |extra: &[&str]| analyse_fixture(extra)["x0"].as_f64().unwrap();
+    let above = format!("{}", normal_force * 1.01);
+    let below = format!("{}", normal_force * 0.99);
+    assert_eq!(x0(&["--force-tolerance", &above]), 1.0);
+    assert_eq!(x0(&["--force-tolerance", &below]), 1.0 / 32.0);
+    assert_eq!(x0(&["--min-contacts", "11"]), 1.0 / 32.0);
+    assert_eq!(x0(&["--min-contacts", "12"]), 1.0);
+    for (option, value, field) in [
+        ("--min-contacts", "0", "min_contacts"),
+        ("--force-tolerance", "NaN", "force_tolerance"),
+    ] {
+        fails_with(&["analyse", arg(small_a()), option, value], field);
+    }
+}
