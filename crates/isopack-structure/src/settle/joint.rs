@@ -33,6 +33,11 @@ const FAR: f64 = 2.5;
 pub(super) const REST: f64 = 1e-9;
 /// Projected Gauss–Seidel stops when no force changed by more than this.
 const SWEEP_TOL: f64 = 1e-15;
+/// A rattler that has moved farther than this (in a) has left its cage:
+/// the backbone does not hold it (a packing far from jammed), and the
+/// settling stops with the rattlers still moving counted unsettled,
+/// rather than letting them fall through the packing.
+const ESCAPE: f64 = 1.0;
 /// Most Gauss–Seidel sweeps in one step.
 const MAX_SWEEPS: usize = 1000;
 /// A constraint whose force exceeds this at rest is a contact.
@@ -83,6 +88,7 @@ impl Group<'_> {
         let mut built: Vec<DVec3> = Vec::new();
         let mut constraints = Vec::new();
         let mut residual = vec![f64::INFINITY; self.moving.len()];
+        let start: Vec<DVec3> = self.moving.iter().map(|&i| self.r[i as usize]).collect();
         for _ in 0..max_steps {
             if self.needs_rebuild(&built) {
                 constraints = self.constraints(&mut far);
@@ -96,6 +102,9 @@ impl Group<'_> {
             for (&i, v) in self.moving.iter().zip(&v) {
                 self.r[i as usize] += DT * *v;
             }
+            if self.escaped(&start) {
+                break;
+            }
         }
         let contacts = constraints
             .iter()
@@ -103,6 +112,11 @@ impl Group<'_> {
             .map(|c| (self.moving[c.a], c.bead as u32, c.lambda))
             .collect();
         Rest { contacts, residual }
+    }
+
+    /// True when a rattler is farther than [`ESCAPE`] from `start`.
+    fn escaped(&self, start: &[DVec3]) -> bool {
+        (self.moving.iter().zip(start)).any(|(&i, &at)| (self.r[i as usize] - at).length() > ESCAPE)
     }
 
     /// True before the first build and when a rattler has moved SKIN/2

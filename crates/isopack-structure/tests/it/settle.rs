@@ -261,3 +261,21 @@ proptest! {
         assert_balanced(&p, &settled, &rattlers, force);
     }
 }
+
+/// A rattler that no backbone holds (one frozen bead off its path, the
+/// force along z) falls without end in the periodic cell: the settling
+/// must give it up as unsettled once it has left any possible cage (one
+/// diameter), not carry it through the packing.
+#[test]
+fn an_uncaged_rattler_is_given_up_after_one_diameter() {
+    let start = DVec3::new(5.0, 5.0, 5.0);
+    let p = packing_at(DVec3::splat(10.0), &[DVec3::new(1.0, 1.0, 1.0), start]);
+    let bb = backbone(2, &[1]);
+    let settled = settle_rattlers_under(&p, &bb, |_| -DVec3::Z, 100).expect("settles");
+    assert_eq!(settled.unsettled, vec![1]);
+    let moved = (position(&p, &settled, 1, start) - start).length();
+    assert!(
+        (0.5..=1.1).contains(&moved),
+        "moved {moved} a before being given up"
+    );
+}
