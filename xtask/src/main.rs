@@ -9,7 +9,7 @@ mod bench_rigidity;
 mod cpu_time;
 mod figures;
 mod reproduce;
-mod slurm;
+mod run;
 mod stdout;
 mod table_iii;
 

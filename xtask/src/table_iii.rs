@@ -10,7 +10,7 @@
 
 mod variant;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -22,25 +22,23 @@ use isopack_analysis::{
 };
 use isopack_cli::Progress;
 use isopack_core::Packing;
-use isopack_prep::{DVariant, Pipeline, Procedure, StepOutcome, StepRecord, ENGINE_REVISION};
+use isopack_prep::{DVariant, Pipeline, Procedure, StepOutcome, StepRecord};
 use rayon::prelude::*;
 
-use crate::reproduce::{check_run, workers, write_sample_files, Finished};
+use crate::reproduce::{workers, write_sample_files, Finished};
+use crate::run::RunArgs;
 use variant::VariantSpec;
 
-/// Options of `reproduce-table-iii`.
+/// Options of `reproduce-table-iii`: the run options (with a smaller
+/// default `--n`), the rows and the variants.
 #[derive(Args, Debug)]
+#[command(mut_arg("n", |n| n.default_value("1372").help(
+    "Beads per sample (n = 4k³). The default is about a seventh of the paper-size \
+     run's work (n = 4000, 5 samples: 43 min of CPU)"
+)))]
 pub struct TableIiiArgs {
-    /// Beads per sample (n = 4k³). The default is about a seventh of the
-    /// paper-size run's work (n = 4000, 5 samples: 43 min of CPU).
-    #[arg(long, default_value_t = 1372, allow_negative_numbers = true)]
-    n: usize,
-    /// Samples per row.
-    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
-    samples: usize,
-    /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
-    #[arg(long)]
-    full: bool,
+    #[command(flatten)]
+    run: RunArgs,
     /// Rows of Table III to build, comma-separated, 1–7 in the paper's
     /// order (1: gas 1 kPa = D, 5: QS to 10 kPa, 7: QS to 100 kPa), `all`
     /// or `none`.
@@ -52,19 +50,6 @@ pub struct TableIiiArgs {
     /// (melting length factor ≥ 1). Repeat for several variants.
     #[arg(long = "variant")]
     variants: Vec<String>,
-    /// Output directory (tables, dumps, and the step cache in `cache/`,
-    /// shared with `reproduce-table-iv` when it is the same directory).
-    #[arg(long, default_value = "target/reproduce")]
-    out: PathBuf,
-    /// Seed of the first sample; sample k uses seed + k.
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-    seed: u64,
-    /// Samples run at once (one thread each); default: the machine's cores.
-    #[arg(long, allow_negative_numbers = true)]
-    threads: Option<usize>,
-    /// Time limit of each MD compression, in τ.
-    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
-    max_time: f64,
 }
 
 /// What one job builds: a row of Table III or a variant of D.
@@ -96,56 +81,53 @@ struct Sample {
 impl TableIiiArgs {
     /// Every row of Table III and no variant, with the given run options
     /// (`cargo xtask reproduce --table III`).
-    pub fn paper_rows(
-        n: usize,
-        samples: usize,
-        out: PathBuf,
-        seed: u64,
-        threads: Option<usize>,
-        max_time: f64,
-    ) -> Self {
+    pub fn paper_rows(run: RunArgs) -> Self {
         TableIiiArgs {
-            n,
-            samples,
-            full: false,
+            run,
             rows: vec!["all".into()],
             variants: Vec::new(),
-            out,
-            seed,
-            threads,
-            max_time,
         }
     }
 }
 
-/// Runs the task: builds, writes and prints the tables.
+/// Runs the task: builds, writes and prints the tables (or submits them to
+/// SLURM, or builds one sample of them).
 pub fn run(args: TableIiiArgs) -> anyhow::Result<()> {
-    let md = write(&args)?;
+    if args.run.submitted("Table III")? {
+        return Ok(());
+    }
+    let Some(md) = write(&args)? else {
+        return Ok(()); // one array task of a SLURM run: the collect job writes the tables
+    };
     crate::stdout::line(format_args!("{md}"))?;
-    let written = args.out.join("table-iii.md");
+    let written = args.run.out.join("table-iii.md");
     crate::stdout::line(format_args!("written: {}", written.display()))?;
     Ok(())
 }
 
 /// Builds every job's samples and writes `table-iii.md/json`,
-/// `d-variants.json` and the samples' dumps; returns the Markdown.
-pub fn write(args: &TableIiiArgs) -> anyhow::Result<String> {
-    let (n, samples) = if args.full {
-        (4000, 5)
-    } else {
-        (args.n, args.samples)
-    };
-    check_run(n, samples, args.threads, args.seed, args.max_time)?;
+/// `d-variants.json` and the samples' dumps; returns the Markdown. With
+/// `--sample K` builds and writes sample K only, and returns no table.
+pub fn write(args: &TableIiiArgs) -> anyhow::Result<Option<String>> {
+    let run = &args.run;
+    run.check()?;
+    let (n, samples) = run.size();
     let jobs = jobs(args, n)?;
-    let seeds: Vec<u64> = (0..samples).map(|k| args.seed + k as u64).collect();
-    let provenance = RunProvenance::capture(seeds, ENGINE_REVISION);
-    let (pool, pipeline) = workers(args.threads, &args.out)?;
+    let provenance = run.provenance();
+    let (pool, pipeline) = workers(run.threads, &run.out)?;
+    let indices: Vec<usize> = match run.only_sample()? {
+        Some(k) => vec![k],
+        None => (0..samples).collect(),
+    };
     let start = Instant::now();
     let finished =
-        pool.install(|| build_all(&pipeline, &jobs, args.seed, samples, n, args.max_time))?;
+        pool.install(|| build_all(&pipeline, &jobs, run.seed, &indices, n, run.max_time))?;
     let wall = start.elapsed().as_secs_f64();
     for s in &finished {
-        write_sample(&args.out, &jobs[s.job], s, &provenance)?;
+        write_sample(&run.out, &jobs[s.job], s, &provenance)?;
+    }
+    if indices.len() < samples {
+        return Ok(None);
     }
     let info = RunInfo {
         n,
@@ -158,7 +140,7 @@ pub fn write(args: &TableIiiArgs) -> anyhow::Result<String> {
         let table = table_iii(info.clone(), &jobs, &finished);
         md.push_str(&table.markdown(&provenance));
         isopack_io::write_text(
-            args.out.join("table-iii.json"),
+            run.out.join("table-iii.json"),
             &serde_json::to_string_pretty(&table.json(&provenance))?,
         )?;
     }
@@ -166,13 +148,13 @@ pub fn write(args: &TableIiiArgs) -> anyhow::Result<String> {
         let (text, json) = variants_table(&info, &jobs, &finished, &provenance);
         md.push_str(&text);
         isopack_io::write_text(
-            args.out.join("d-variants.json"),
+            run.out.join("d-variants.json"),
             &serde_json::to_string_pretty(&json)?,
         )?;
     }
     md.push_str(&sample_lines(&jobs, &finished));
-    isopack_io::write_text(args.out.join("table-iii.md"), &md)?;
-    Ok(md)
+    isopack_io::write_text(run.out.join("table-iii.md"), &md)?;
+    Ok(Some(md))
 }
 
 /// The jobs the options ask for: the selected rows of Table III, then the
@@ -185,14 +167,14 @@ fn jobs(args: &TableIiiArgs, n: usize) -> anyhow::Result<Vec<Job>> {
             kind: Kind::Row(row),
             label: row_name(paper),
             stem: format!("iii-{}", row + 1),
-            procedure: row_procedure(paper, n, args.max_time)?,
+            procedure: row_procedure(paper, n, args.run.max_time)?,
         });
     }
     for (k, text) in args.variants.iter().enumerate() {
         let spec: VariantSpec = text
             .parse()
             .map_err(|e| anyhow::anyhow!("--variant {text}: {e}"))?;
-        let procedure = Procedure::d_variant(n, args.max_time, &spec.variant)
+        let procedure = Procedure::d_variant(n, args.run.max_time, &spec.variant)
             .map_err(|e| anyhow::anyhow!("--variant {text}: {e}"))?;
         jobs.push(Job {
             label: format!("D with {text}"),
@@ -253,7 +235,8 @@ fn row_procedure(row: &TableIiiRow, n: usize, max_time: f64) -> anyhow::Result<P
     })
 }
 
-/// Builds every job's samples: first each sample's gas (which every job
+/// Builds every job's samples of the sample indices `samples`: first each
+/// sample's gas (which every job
 /// starts from, so that no two threads build it at once), then the jobs in
 /// chains: jobs that continue another job's steps (QS after D) follow it
 /// in one chain, the rest run in parallel.
@@ -261,7 +244,7 @@ fn build_all(
     pipeline: &Pipeline,
     jobs: &[Job],
     seed: u64,
-    samples: usize,
+    samples: &[usize],
     n: usize,
     max_time: f64,
 ) -> anyhow::Result<Vec<Sample>> {
@@ -269,7 +252,7 @@ fn build_all(
         name: "gas".into(),
         steps: Procedure::for_state(isopack_prep::State::D, n, max_time)?.steps[..1].to_vec(),
     };
-    (0..samples).into_par_iter().try_for_each(|k| {
+    samples.par_iter().try_for_each(|&k| {
         let seed = seed + k as u64;
         pipeline
             .run(&gas, seed, &mut |_| {})
@@ -277,8 +260,8 @@ fn build_all(
             .with_context(|| format!("the gas of sample {k} (seed {seed})"))
     })?;
     let chains = chains(jobs);
-    let runs: Vec<(usize, &Vec<usize>)> = (0..samples)
-        .flat_map(|k| chains.iter().map(move |c| (k, c)))
+    let runs: Vec<(usize, &Vec<usize>)> = (samples.iter())
+        .flat_map(|&k| chains.iter().map(move |c| (k, c)))
         .collect();
     let labels = runs
         .iter()
@@ -527,18 +510,34 @@ fn write_sample(
 mod tests {
     use super::*;
 
+    #[derive(clap::Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: TableIiiArgs,
+    }
+
+    /// The options as the command line gives them.
+    fn parse(words: &[&str]) -> TableIiiArgs {
+        let line = ["reproduce-table-iii"].iter().chain(words);
+        <Cli as clap::Parser>::try_parse_from(line).unwrap().args
+    }
+
     fn args(rows: &[&str], variants: &[&str]) -> TableIiiArgs {
-        TableIiiArgs {
-            n: 108,
-            samples: 1,
-            full: false,
-            rows: rows.iter().map(|s| s.to_string()).collect(),
-            variants: variants.iter().map(|s| s.to_string()).collect(),
-            out: PathBuf::from("unused"),
-            seed: 1,
-            threads: None,
-            max_time: 100.0,
+        let rows = rows.join(",");
+        let mut words = vec!["--n", "108", "--samples", "1", "--max-time", "100"];
+        words.extend(["--rows", &rows]);
+        for v in variants {
+            words.extend(["--variant", v]);
         }
+        parse(&words)
+    }
+
+    #[test]
+    fn the_run_options_default_to_n_1372_here_and_4000_elsewhere() {
+        let args = parse(&[]);
+        assert_eq!(args.run.size(), (1372, 2));
+        assert_eq!(args.rows, ["all"]);
+        assert_eq!(parse(&["--full"]).run.size(), (4000, 5));
     }
 
     #[test]

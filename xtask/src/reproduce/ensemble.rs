@@ -30,7 +30,7 @@ impl Recipe {
     pub fn of(args: &ReproduceArgs, n: usize) -> Self {
         Recipe {
             n,
-            max_time: args.max_time,
+            max_time: args.run.max_time,
             c_dilation: args.c_dilation,
             c_collisions: args.c_collisions,
         }
@@ -101,14 +101,15 @@ pub fn build(
     params: &AnalysisParams,
     provenance: &RunProvenance,
 ) -> anyhow::Result<Ensemble> {
-    let (pool, pipeline) = workers(args.threads, &args.out)?;
+    let run = &args.run;
+    let (pool, pipeline) = workers(run.threads, &run.out)?;
     let recipe = Recipe::of(args, n);
     // Refuse a bad C parameter before hours of A are spent.
     if states.contains(&State::C) {
         recipe.procedure(State::C)?;
     }
     // `--sample K` (a SLURM array task): only sample K's chains.
-    let only_sample = args.slurm.sample(samples)?;
+    let only_sample = run.slurm.sample(samples)?;
     let mut chains = job_chains(states, samples);
     chains.retain(|chain| only_sample.is_none_or(|k| chain[0].1 == k));
     let jobs: Vec<(State, usize)> = chains.iter().flatten().copied().collect();
@@ -120,7 +121,7 @@ pub fn build(
             .flat_map_iter(|chain| {
                 // In order: the state built on another finds it in the cache.
                 chain.iter().map(|&(state, index)| {
-                    let seed = args.seed + index as u64;
+                    let seed = run.seed + index as u64;
                     let job = Job { state, index, seed };
                     prepare_sample(&pipeline, &recipe, job, params, &bars)
                 })
@@ -131,7 +132,7 @@ pub fn build(
     let mut finished: Vec<Sample> = finished.into_iter().collect::<anyhow::Result<_>>()?;
     finished.sort_by_key(|s| (s.state, s.index));
     let wall_seconds = start.elapsed().as_secs_f64();
-    let dir = sample_dir(&args.out, n, args_n(args));
+    let dir = sample_dir(&run.out, n, run.size().0);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     for s in &finished {
         write_sample(&dir, s, provenance)?;
@@ -140,15 +141,6 @@ pub fn build(
         samples: finished,
         wall_seconds,
     })
-}
-
-/// The run's own bead count (`--full` sets 4000).
-pub fn args_n(args: &ReproduceArgs) -> usize {
-    if args.full {
-        4000
-    } else {
-        args.n
-    }
 }
 
 /// Where samples of `n` beads are written: the output directory for the

@@ -8,47 +8,26 @@ mod limits;
 pub mod select;
 
 pub use ensemble::{workers, write_sample_files, Finished};
-pub use limits::check_run;
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 
 use anyhow::bail;
 use clap::Args;
 use isopack_analysis::{AnalysisParams, RunInfo, RunProvenance, TableIv};
-use isopack_prep::{State, StepOutcome, ENGINE_REVISION};
+use isopack_prep::{State, StepOutcome};
 
+use crate::run::RunArgs;
 use ensemble::{Ensemble, Recipe, Sample};
 
-/// Options of `reproduce-table-iv`.
+/// Options of `reproduce-table-iv`: the run options and the states.
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// Beads per sample (n = 4k³). The default fits a 2-core machine in
-    /// about ten minutes.
-    #[arg(long, default_value_t = 4000, allow_negative_numbers = true)]
-    n: usize,
-    /// Samples per state.
-    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
-    samples: usize,
-    /// The paper's size: n = 4000, 5 samples (overrides --n and --samples).
-    #[arg(long)]
-    full: bool,
+    #[command(flatten)]
+    run: RunArgs,
     /// States to build, comma-separated: A, A' (or Ap), B, C, D, Z. B
     /// builds on D's packings and C on A's, from the same cache.
     #[arg(long, value_delimiter = ',', default_value = "A,B,C,D")]
     states: Vec<String>,
-    /// Output directory (tables, dumps, and the step cache in `cache/`).
-    #[arg(long, default_value = "target/reproduce")]
-    out: PathBuf,
-    /// Seed of the first sample; sample k uses seed + k.
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-    seed: u64,
-    /// Samples run at once (one thread each); default: the machine's cores.
-    #[arg(long, allow_negative_numbers = true)]
-    threads: Option<usize>,
-    /// Time limit of each MD compression, in τ.
-    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
-    max_time: f64,
     /// State C's dilation λ before mixing (the paper: 1.005; its check of
     /// the route: 1.01).
     #[arg(long, default_value_t = 1.005, allow_negative_numbers = true)]
@@ -57,19 +36,17 @@ pub struct ReproduceArgs {
     /// paper: 50; its check of the route: 0, no mixing).
     #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     c_collisions: f64,
-    #[command(flatten)]
-    slurm: Box<crate::slurm::SlurmArgs>,
 }
 
 /// Runs the task.
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
-    let (n, samples) = size(&args);
-    limits::check(&args, n, samples)?;
+    let (n, samples) = args.run.size();
+    limits::check(&args)?;
     let states = parse_states(&args.states)?;
-    if args.slurm.submits() {
-        return crate::slurm::submit(&args.slurm, &args.out, samples);
+    if args.run.submitted("Table IV")? {
+        return Ok(());
     }
-    let provenance = provenance(&args, samples);
+    let provenance = args.run.provenance();
     let ensemble = ensemble::build(
         &args,
         n,
@@ -78,29 +55,14 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         &AnalysisParams::default(),
         &provenance,
     )?;
-    if args.slurm.sample(samples)?.is_some() {
+    if args.run.only_sample()?.is_some() {
         return Ok(()); // one array task of a SLURM run: the collect job writes the tables
     }
     let md = write_table_iv(&args, &states, &ensemble, &provenance)?;
     crate::stdout::line(format_args!("{md}"))?;
-    let written = args.out.join("table-iv.md");
+    let written = args.run.out.join("table-iv.md");
     crate::stdout::line(format_args!("written: {}", written.display()))?;
     Ok(())
-}
-
-/// Beads per sample and samples per state (`--full`: 4000 and 5).
-fn size(args: &ReproduceArgs) -> (usize, usize) {
-    if args.full {
-        (4000, 5)
-    } else {
-        (args.n, args.samples)
-    }
-}
-
-/// The run's provenance: its seeds and the engine revision.
-fn provenance(args: &ReproduceArgs, samples: usize) -> RunProvenance {
-    let seeds: Vec<u64> = (0..samples).map(|k| args.seed + k as u64).collect();
-    RunProvenance::capture(seeds, ENGINE_REVISION)
 }
 
 /// Writes `DIR/table-iv.md` and `DIR/table-iv.json` for `states` of the
@@ -111,7 +73,7 @@ fn write_table_iv(
     ensemble: &Ensemble,
     provenance: &RunProvenance,
 ) -> anyhow::Result<String> {
-    let (n, samples) = size(args);
+    let (n, samples) = args.run.size();
     let chosen = ensemble.of(states);
     let info = RunInfo {
         n,
@@ -130,9 +92,9 @@ fn write_table_iv(
     md.extend(Recipe::of(args, n).c_note(states));
     md.push_str(&sample_lines(&chosen));
     let json = table.json(provenance);
-    isopack_io::write_text(args.out.join("table-iv.md"), &md)?;
+    isopack_io::write_text(args.run.out.join("table-iv.md"), &md)?;
     isopack_io::write_text(
-        args.out.join("table-iv.json"),
+        args.run.out.join("table-iv.json"),
         &serde_json::to_string_pretty(&json)?,
     )?;
     Ok(md)

@@ -14,8 +14,9 @@ use isopack_prep::State;
 use rayon::prelude::*;
 
 use super::ensemble::{self, Ensemble};
-use super::{limits, parse_states, provenance, size, write_table_iv, ReproduceArgs};
+use super::{limits, parse_states, write_table_iv, ReproduceArgs};
 use crate::figures::{self, FigureSample};
+use crate::run::RunArgs;
 use crate::table_iii::TableIiiArgs;
 
 /// Options of `reproduce`: those of `reproduce-table-iv` (its `--states`
@@ -23,7 +24,7 @@ use crate::table_iii::TableIiiArgs;
 #[derive(Args, Debug)]
 pub struct SelectArgs {
     #[command(flatten)]
-    run: ReproduceArgs,
+    iv: ReproduceArgs,
     /// Tables, comma-separated: I, II, III, IV, V, VI, VII, VIII, and
     /// `extra` (A's other numbers: z, Z(5/3), ΔΦ, triangles, tetrahedra).
     #[arg(long, value_delimiter = ',')]
@@ -61,17 +62,16 @@ fn parse_table(name: &str) -> anyhow::Result<Wanted> {
 
 /// Runs the task.
 pub fn run(args: SelectArgs) -> anyhow::Result<()> {
-    let (n, samples) = size(&args.run);
-    limits::check(&args.run, n, samples)?;
-    if args.run.slurm.submits() || args.run.slurm.sample(samples)?.is_some() {
-        bail!(
-            "--slurm and --sample are for `reproduce-table-iv`: run its array there, then `reproduce` on the same --out (every step is then cached)"
-        );
-    }
+    let run = &args.iv.run;
+    let (n, samples) = run.size();
+    limits::check(&args.iv)?;
     let (tables, figures) = selection(&args)?;
-    let iv_states = parse_states(&args.run.states)?;
+    let iv_states = parse_states(&args.iv.states)?;
     let needs = needs(&tables, &figures, &iv_states, n)?;
-    let provenance = provenance(&args.run, samples);
+    if run.submitted("the tables and figures")? {
+        return Ok(());
+    }
+    let provenance = run.provenance();
     // The rigidity check is the costly part of the analysis; only Tables
     // III and IV report it.
     let params = if tables.contains(&Wanted::TableIv) || tables.contains(&Wanted::TableIii) {
@@ -85,46 +85,40 @@ pub fn run(args: SelectArgs) -> anyhow::Result<()> {
     let mut ensembles = BTreeMap::new();
     for (&bead_count, states) in &needs {
         let states: Vec<State> = states.iter().copied().collect();
-        let built = ensemble::build(
-            &args.run,
-            bead_count,
-            samples,
-            &states,
-            &params,
-            &provenance,
-        )?;
+        let built = ensemble::build(&args.iv, bead_count, samples, &states, &params, &provenance)?;
         ensembles.insert(bead_count, built);
+    }
+    // Table III's rows are D variants with their own procedures
+    // (reproduce-table-iii), built in the same cache.
+    let table_iii = TableIiiArgs::paper_rows(run.clone());
+    if run.only_sample()?.is_some() {
+        if tables.contains(&Wanted::TableIii) {
+            crate::table_iii::write(&table_iii)?;
+        }
+        return Ok(()); // one array task of a SLURM run: the collect job writes the rest
     }
     let own = &ensembles[&n];
     let mut written = Vec::new();
     for &table in &tables {
         let md = match table {
-            Wanted::TableIv => write_table_iv(&args.run, &iv_states, own, &provenance)?,
-            // Table III's rows are D variants with their own procedures
-            // (reproduce-table-iii), built in the same cache.
-            Wanted::TableIii => crate::table_iii::write(&TableIiiArgs::paper_rows(
-                n,
-                samples,
-                args.run.out.clone(),
-                args.run.seed,
-                args.run.threads,
-                args.run.max_time,
-            ))?,
-            Wanted::Structure(id) => write_structure_table(&args.run, id, own, &provenance)?,
+            Wanted::TableIv => write_table_iv(&args.iv, &iv_states, own, &provenance)?,
+            Wanted::TableIii => crate::table_iii::write(&table_iii)?
+                .context("Table III of the whole run (no --sample)")?,
+            Wanted::Structure(id) => write_structure_table(run, id, own, &provenance)?,
         };
         crate::stdout::line(format_args!("{md}"))?;
         written.push(table_stem(table));
     }
     let all_samples: Vec<FigureSample<'_>> = ensembles.values().flat_map(figure_samples).collect();
     for &number in &figures {
-        let md = figures::write(number, &all_samples, &args.run.out)
+        let md = figures::write(number, &all_samples, &run.out)
             .with_context(|| format!("figure {number}"))?;
         crate::stdout::line(format_args!("{md}"))?;
         written.push(format!("figure-{number}"));
     }
     crate::stdout::line(format_args!(
         "written in {}: {}",
-        args.run.out.display(),
+        run.out.display(),
         written.join(", ")
     ))?;
     Ok(())
@@ -203,12 +197,12 @@ fn table_stem(table: Wanted) -> String {
 /// Measures every sample of the table's states (in parallel), writes
 /// `DIR/table-<x>.md` and `.json`, and returns the Markdown.
 fn write_structure_table(
-    args: &ReproduceArgs,
+    args: &RunArgs,
     id: TableId,
     ensemble: &Ensemble,
     provenance: &RunProvenance,
 ) -> anyhow::Result<String> {
-    let (n, samples) = size(args);
+    let (n, samples) = args.size();
     let chosen = ensemble.of(&table_states(id)?);
     let measured: Vec<(String, _)> = chosen
         .par_iter()

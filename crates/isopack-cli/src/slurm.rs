@@ -1,17 +1,20 @@
-//! `--slurm`: a reproduction as a SLURM job array (issue 18). One array task
-//! per sample index runs this same command with `--sample $SLURM_ARRAY_TASK_ID`
-//! into the shared step cache `DIR/cache`; a collect job, submitted with
-//! `--dependency=afterok` on the array, runs it once more without
-//! `--sample`, finds every step cached and writes the tables. The cache is
+//! `--slurm`: a run of independent samples as a SLURM job array (issue 18),
+//! for every command that builds samples into a step cache (`cargo xtask
+//! reproduce-table-iv`, `reproduce`, `reproduce-table-iii`, `isopack
+//! prepare`). One array task per sample index runs this same command with
+//! `--sample $SLURM_ARRAY_TASK_ID` into the shared step cache `DIR/cache`;
+//! a collect job, submitted with `--dependency=afterok` on the array, runs
+//! it once more without `--sample`, finds every step cached and writes
+//! what the whole run writes (tables, figures, snapshots). The cache is
 //! safe to share across hosts: every snapshot is written to a temporary
 //! file named by host, pid and random bits and renamed into place
 //! (`isopack_io`'s atomic writes), so a task killed by SLURM leaves only
 //! finished steps and its resubmission resumes from the last of them.
 //!
-//! The tasks run a copy of the binary (`DIR/slurm/xtask`), so a rebuild
+//! The tasks run a copy of the binary (`DIR/slurm/<binary>`), so a rebuild
 //! cannot change the code under queued or running tasks. Nothing here
-//! knows the reproduction's own options: the task command is this
-//! process's command line minus the SLURM options.
+//! knows a command's own options: the task command is this process's
+//! command line minus the SLURM options (and any the caller names).
 
 use std::ffi::OsString;
 use std::fs;
@@ -21,12 +24,12 @@ use std::process::Command;
 use anyhow::{bail, Context};
 use clap::{ArgGroup, Args};
 
-/// Options of a reproduction that runs on SLURM, or one sample of it.
-#[derive(Args, Debug, Default)]
+/// Options of a run that is submitted to SLURM, or of one sample of it.
+#[derive(Args, Debug, Default, Clone)]
 #[command(group(ArgGroup::new("submit").args(["slurm", "slurm_dry_run"]).multiple(true)))]
 pub struct SlurmArgs {
     /// Submit to SLURM: an sbatch job array (one task per sample, into the
-    /// shared DIR/cache), then a job that collects the tables after it.
+    /// shared DIR/cache), then a job that collects the results after it.
     #[arg(long)]
     slurm: bool,
     /// Write the sbatch scripts into DIR/slurm/ (and the binary they run)
@@ -54,8 +57,8 @@ pub struct SlurmArgs {
         allow_negative_numbers = true
     )]
     cpus_per_task: usize,
-    /// Run only sample K (seed + K) of every state, as one array task does:
-    /// writes its steps into the cache and its per-sample files, no table.
+    /// Run only sample K (seed + K), as one array task does: writes its
+    /// steps into the cache and its per-sample files, no table.
     #[arg(long, conflicts_with = "submit", allow_negative_numbers = true)]
     sample: Option<usize>,
 }
@@ -90,23 +93,45 @@ impl SlurmArgs {
     }
 }
 
-/// Writes the job scripts and the binary copy into `out/slurm/` and, unless
-/// `--slurm-dry-run`, submits them; prints the job ids and how to watch
-/// and resume them.
-pub fn submit(args: &SlurmArgs, out: &Path, samples: usize) -> anyhow::Result<()> {
+/// What a command submits.
+#[derive(Debug, Clone, Copy)]
+pub struct Array<'a> {
+    /// The command's output directory DIR: the scripts, their logs and the
+    /// binary copy go into `DIR/slurm/`.
+    pub out: &'a Path,
+    /// Array tasks: task K runs sample K (`--sample K`).
+    pub samples: usize,
+    /// What the collect job writes, for the message: "the tables".
+    pub collects: &'a str,
+    /// Flags (without a value) of the command that the jobs must not
+    /// repeat, because the submitting process did their work (`isopack
+    /// prepare --fresh` empties the samples' cache once, not per job).
+    pub done_here: &'a [&'a str],
+}
+
+/// Writes the job scripts and the binary copy into `DIR/slurm/` and, unless
+/// `--slurm-dry-run`, submits them; returns what to tell the user: the job
+/// ids and how to watch and resume them (or how to submit the scripts).
+pub fn submit(args: &SlurmArgs, array: &Array<'_>) -> anyhow::Result<String> {
+    let samples = array.samples;
     if args.cpus_per_task == 0 || args.cpus_per_task > 1024 {
         bail!(
             "--cpus-per-task {}: must be between 1 and 1024",
             args.cpus_per_task
         );
     }
-    let dir = out.join("slurm");
+    let dir = array.out.join("slurm");
     fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let dir = dir
         .canonicalize()
         .with_context(|| format!("resolving {}", dir.display()))?;
     let binary = copy_binary(&dir)?;
-    let command = task_command(&binary, std::env::args_os().skip(1), args.cpus_per_task)?;
+    let command = task_command(
+        &binary,
+        std::env::args_os().skip(1),
+        array.done_here,
+        args.cpus_per_task,
+    )?;
     let workdir = std::env::current_dir().context("reading the working directory")?;
     let jobs = Jobs {
         dir: &dir,
@@ -114,23 +139,22 @@ pub fn submit(args: &SlurmArgs, out: &Path, samples: usize) -> anyhow::Result<()
         command: &command,
         sbatch_options: sbatch_options(args),
     };
-    let array = dir.join("sample.sh");
+    let script = dir.join("sample.sh");
     let collect = dir.join("collect.sh");
-    isopack_io::write_text(&array, &jobs.array_script(samples))?;
+    isopack_io::write_text(&script, &jobs.array_script(samples))?;
     isopack_io::write_text(&collect, &jobs.collect_script())?;
     if args.slurm_dry_run {
-        crate::stdout::line(format_args!(
+        return Ok(format!(
             "written: {} (array of {samples} tasks) and {}; submit with\n  \
              sbatch --parsable {}\n  \
              sbatch --dependency=afterok:<array job id> --kill-on-invalid-dep=yes {}",
-            array.display(),
+            script.display(),
             collect.display(),
-            array.display(),
+            script.display(),
             collect.display()
-        ))?;
-        return Ok(());
+        ));
     }
-    let array_id = sbatch(&[], &array)?;
+    let array_id = sbatch(&[], &script)?;
     let collect_id = sbatch(
         &[
             format!("--dependency=afterok:{array_id}"),
@@ -139,13 +163,14 @@ pub fn submit(args: &SlurmArgs, out: &Path, samples: usize) -> anyhow::Result<()
         &collect,
     )?;
     let d = dir.display();
-    crate::stdout::line(format_args!(
+    Ok(format!(
         "array job {array_id}: samples 0..{}, one task each (logs: {d}/sample-<K>.out)\n\
-         collect job {collect_id}: the tables, after every task succeeded (log: {d}/collect.out)\n\
+         collect job {collect_id}: {}, after every task succeeded (log: {d}/collect.out)\n\
          watch: squeue -j {array_id},{collect_id}   (finished jobs: sacct -j {array_id},{collect_id})\n\
          a task that failed or was killed resumes from its last cached step:\n  \
          sbatch --array=<K> {d}/sample.sh, then sbatch --dependency=afterok:<its job id> {d}/collect.sh",
-        samples - 1
+        samples - 1,
+        array.collects
     ))
 }
 
@@ -164,12 +189,20 @@ fn sbatch_options(args: &SlurmArgs) -> Vec<String> {
         .collect()
 }
 
-/// Copies the running binary to `dir/xtask` through a temporary file and a
-/// rename: tasks already running keep the file they started from.
+/// Copies the running binary into `dir`, under its own name, through a
+/// temporary file and a rename: tasks already running keep the file they
+/// started from.
 fn copy_binary(dir: &Path) -> anyhow::Result<PathBuf> {
-    let exe = std::env::current_exe().context("locating the xtask binary")?;
-    let target = dir.join("xtask");
-    let tmp = dir.join(format!(".xtask.tmp-{}", std::process::id()));
+    let exe = std::env::current_exe().context("locating the running binary")?;
+    let name = exe
+        .file_name()
+        .context("the running binary has no file name")?;
+    let target = dir.join(name);
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     fs::copy(&exe, &tmp)
         .and_then(|_| fs::rename(&tmp, &target))
         .with_context(|| format!("copying {} to {}", exe.display(), target.display()))
@@ -180,10 +213,12 @@ fn copy_binary(dir: &Path) -> anyhow::Result<PathBuf> {
 }
 
 /// The jobs' command: `binary`, then `args` (this process's arguments)
-/// without the SLURM options and `--threads`, then `--threads cpus`.
+/// without the SLURM options, `--threads` and the flags `done_here`, then
+/// `--threads cpus`.
 fn task_command(
     binary: &Path,
     args: impl IntoIterator<Item = OsString>,
+    done_here: &[&str],
     cpus: usize,
 ) -> anyhow::Result<Vec<String>> {
     let mut command = vec![binary.display().to_string()];
@@ -193,7 +228,7 @@ fn task_command(
             bail!("--slurm: an argument is not UTF-8: {arg:?}");
         };
         let name = arg.split_once('=').map_or(arg.as_str(), |(n, _)| n);
-        if FLAGS.contains(&arg.as_str()) {
+        if FLAGS.contains(&arg.as_str()) || done_here.contains(&arg.as_str()) {
             continue;
         }
         if VALUED.contains(&name) {
@@ -239,8 +274,7 @@ impl Jobs<'_> {
     }
 
     fn script(&self, own: &[String], tail: &str) -> String {
-        let mut s =
-            String::from("#!/bin/bash\n# Written by `cargo xtask ... --slurm` (isopack).\n");
+        let mut s = String::from("#!/bin/bash\n# Written by `... --slurm` (isopack).\n");
         let options = [
             "--job-name=isopack".to_owned(),
             format!("--chdir={}", self.workdir.display()),
@@ -319,10 +353,16 @@ mod tests {
             "reproduce-table-iv --slurm --n 108 --partition=short --account acct \
              --time 10 --mem=2G --threads 3 --cpus-per-task=2 --slurm-dry-run --out runs/x",
         );
-        let command = task_command(Path::new("/d/xtask"), args, 2).unwrap();
+        let command = task_command(Path::new("/d/xtask"), args, &[], 2).unwrap();
         assert_eq!(
             command.join(" "),
             "/d/xtask reproduce-table-iv --n 108 --out runs/x --threads 2"
+        );
+        let args = words("prepare --fresh --slurm --seeds 1..8 --out o");
+        let command = task_command(Path::new("/d/isopack"), args, &["--fresh"], 1).unwrap();
+        assert_eq!(
+            command.join(" "),
+            "/d/isopack prepare --seeds 1..8 --out o --threads 1"
         );
     }
 
