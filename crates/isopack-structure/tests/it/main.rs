@@ -4,6 +4,7 @@
 mod backbone;
 mod common;
 mod distributions;
+mod gap_count;
 mod geometry;
 mod metrics;
 mod motifs;
