@@ -32,7 +32,7 @@ pub struct SelectArgs {
     /// Figures, comma-separated: 1 to 12.
     #[arg(long, value_delimiter = ',')]
     figure: Vec<u32>,
-    /// Every table and every figure.
+    /// Every table and every figure (that this build draws).
     #[arg(long)]
     all: bool,
 }
@@ -135,7 +135,9 @@ fn selection(args: &SelectArgs) -> anyhow::Result<(BTreeSet<Wanted>, BTreeSet<u3
     if args.all {
         tables.extend([Wanted::TableIii, Wanted::TableIv]);
         tables.extend(TableId::ALL.map(Wanted::Structure));
-        figures.extend(1..=12);
+        // Every figure this build draws (Fig. 12 is asked by name only
+        // until it exists: `--all` must not fail on it).
+        figures.extend(figures::FIGURES);
     }
     if let Some(bad) = figures.iter().find(|f| !(1..=12).contains(*f)) {
         bail!("--figure {bad}: the paper's figures are 1 to 12");

@@ -1,12 +1,14 @@
-//! `reproduce-table-iv --slurm` against a real SLURM (issue 18; `.ci/run`
-//! starts a one-node cluster with `.ci/slurm-up.sh`): states A and D, four
-//! samples, one array task each. The collected folder must equal a local
-//! run of the same seeds byte for byte (clock and provenance lines aside,
-//! and without `slurm/`, the scripts, logs and binary copy); and so must a
-//! run whose task was cancelled with `scancel` after its first step file
-//! appeared in the cache, then resubmitted: it resumes from the steps
-//! already cached (their files are not rewritten). Skipped with a message
-//! where `sbatch` is absent.
+//! `--slurm` of every reproduce command against a real SLURM (issue 18;
+//! `.ci/run` starts a one-node cluster with `.ci/slurm-up.sh`):
+//! `reproduce-table-iv` with states A and D, four samples, one array task
+//! each; `reproduce-table-iii` (two rows) and `reproduce` (a table and a
+//! figure) with two. Each collected folder must equal a local run of the
+//! same seeds byte for byte (clock and provenance lines aside, and without
+//! `slurm/`, the scripts, logs and binary copy); and so must a run whose
+//! task was cancelled with `scancel` after its first step file appeared in
+//! the cache, then resubmitted: it resumes from the steps already cached
+//! (their files are not rewritten). Skipped with a message where `sbatch`
+//! is absent.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -18,6 +20,9 @@ use crate::common::{
     assert_cache_whole, assert_same_files, outputs, reproduce_samples, scratch, succeed,
     visible_files,
 };
+
+/// Samples of the `reproduce-table-iii` and `reproduce` runs.
+const SMALL_SAMPLES: usize = 2;
 
 const SAMPLES: usize = 4;
 /// The reproduction's first seed (its default): sample K has seed 1 + K.
@@ -70,13 +75,10 @@ fn outputs_without_slurm(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     files
 }
 
-/// Submits the reproduction of `dir` with `--slurm`; returns the array's
-/// and the collect job's ids, read from what it prints.
-fn submit(dir: &Path) -> (String, String) {
-    let out = reproduce_samples(dir, 1, SAMPLES)
-        .arg("--slurm")
-        .output()
-        .expect("xtask starts");
+/// Submits `command` (a reproduction into `dir`) with `--slurm`; returns
+/// the array's and the collect job's ids, read from what it prints.
+fn submit(mut command: Command) -> (String, String) {
+    let out = command.arg("--slurm").output().expect("xtask starts");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
@@ -155,15 +157,91 @@ fn a_slurm_array_collects_the_local_runs_bits() {
     }
     let want = local();
     let dir = scratch("slurm-array");
-    let (array, collect) = submit(&dir);
-    let states = wait(&[&array, &collect], &dir);
+    let got = run_on_slurm(reproduce_samples(&dir, 1, SAMPLES), &dir);
+    assert_same_files(&got, want, "SLURM array");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Submits `command` (writing into `dir`) with `--slurm`, waits for its
+/// jobs, checks that each completed, and returns the outputs.
+fn run_on_slurm(command: Command, dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let (array, collect) = submit(command);
+    let states = wait(&[&array, &collect], dir);
     assert!(
         states.iter().all(|s| s == "COMPLETED"),
         "job states {states:?}{}",
-        logs(&dir)
+        logs(dir)
     );
-    assert_same_files(&outputs_without_slurm(&dir), want, "SLURM array");
-    let _ = std::fs::remove_dir_all(&dir);
+    comparable(outputs_without_slurm(dir))
+}
+
+/// The outputs with the per-job wall seconds of `table-iii.md` (the last
+/// column of its sample table) removed: a clock, not a result.
+fn comparable(mut files: BTreeMap<String, Vec<u8>>) -> BTreeMap<String, Vec<u8>> {
+    if let Some(md) = files.get_mut("table-iii.md") {
+        let text = String::from_utf8(md.clone()).expect("Markdown is UTF-8");
+        let mut in_wall_table = false;
+        let lines: Vec<String> = text
+            .lines()
+            .map(|line| {
+                in_wall_table =
+                    line.starts_with('|') && (in_wall_table || line.ends_with("| wall s |"));
+                match line.trim_end_matches('|').rsplit_once('|') {
+                    Some((kept, _)) if in_wall_table => format!("{kept}|"),
+                    _ => line.to_owned(),
+                }
+            })
+            .collect();
+        *md = lines.join("\n").into_bytes();
+    }
+    files
+}
+
+/// `xtask` with `args` at n = 108, `SMALL_SAMPLES` samples, short
+/// compressions, one sample thread, into `dir`.
+fn small(args: &[&str], dir: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    cmd.args(args)
+        .args(["--n", "108", "--samples", &SMALL_SAMPLES.to_string()])
+        .args(["--max-time", "20", "--threads", "1", "--out"])
+        .arg(dir)
+        .env("RUST_BACKTRACE", "0");
+    cmd
+}
+
+/// `args` run locally and on SLURM give the same files, byte for byte.
+fn slurm_matches_local(name: &str, args: &[&str]) {
+    let local = scratch(&format!("{name}-local"));
+    succeed(&mut small(args, &local));
+    let want = comparable(outputs(&local));
+    let dir = scratch(name);
+    let got = run_on_slurm(small(args, &dir), &dir);
+    assert!(
+        got.keys().any(|f| f.starts_with("cache/")),
+        "{:?}",
+        got.keys()
+    );
+    assert_same_files(&got, &want, name);
+    for d in [local, dir] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn table_iii_on_slurm_collects_the_local_runs_bits() {
+    if slurm_available() {
+        // Row 1 (D) and row 5 (QS to 10 kPa, continuing D's steps).
+        slurm_matches_local("slurm-table-iii", &["reproduce-table-iii", "--rows", "1,5"]);
+    }
+}
+
+#[test]
+fn reproduce_on_slurm_collects_the_local_runs_bits() {
+    if slurm_available() {
+        // A table and a figure, both of A and A'.
+        let args = ["reproduce", "--table", "I", "--figure", "2"];
+        slurm_matches_local("slurm-reproduce", &args);
+    }
 }
 
 /// Sample `k`'s cache files with their modification times.
@@ -204,7 +282,7 @@ fn a_task_cancelled_mid_run_and_resubmitted_gives_the_same_bits() {
     let want = local();
     let steps_per_sample = want.keys().filter(|n| n.starts_with("cache/")).count() / SAMPLES;
     let dir = scratch("slurm-scancel");
-    let (array, collect) = submit(&dir);
+    let (array, collect) = submit(reproduce_samples(&dir, 1, SAMPLES));
     // Sample 1 first; the next one if a loaded machine let it finish
     // before the cancel landed.
     let (k, cached) = (1..SAMPLES)
