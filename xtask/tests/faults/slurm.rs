@@ -209,18 +209,17 @@ fn small(args: &[&str], dir: &Path) -> Command {
     cmd
 }
 
-/// `args` run locally and on SLURM give the same files, byte for byte.
-fn slurm_matches_local(name: &str, args: &[&str]) {
+/// `args` run locally and on SLURM give the same files, byte for byte,
+/// among them `made`.
+fn slurm_matches_local(name: &str, args: &[&str], made: &[&str]) {
     let local = scratch(&format!("{name}-local"));
     succeed(&mut small(args, &local));
     let want = comparable(outputs(&local));
     let dir = scratch(name);
     let got = run_on_slurm(small(args, &dir), &dir);
-    assert!(
-        got.keys().any(|f| f.starts_with("cache/")),
-        "{:?}",
-        got.keys()
-    );
+    for file in made {
+        assert!(got.contains_key(*file), "{file} not in {:?}", got.keys());
+    }
     assert_same_files(&got, &want, name);
     for d in [local, dir] {
         let _ = std::fs::remove_dir_all(d);
@@ -231,7 +230,9 @@ fn slurm_matches_local(name: &str, args: &[&str]) {
 fn table_iii_on_slurm_collects_the_local_runs_bits() {
     if slurm_available() {
         // Row 1 (D) and row 5 (QS to 10 kPa, continuing D's steps).
-        slurm_matches_local("slurm-table-iii", &["reproduce-table-iii", "--rows", "1,5"]);
+        let args = ["reproduce-table-iii", "--rows", "1,5"];
+        let made = ["table-iii.md", "table-iii.json", "iii-5-1.dump"];
+        slurm_matches_local("slurm-table-iii", &args, &made);
     }
 }
 
@@ -240,7 +241,8 @@ fn reproduce_on_slurm_collects_the_local_runs_bits() {
     if slurm_available() {
         // A table and a figure, both of A and A'.
         let args = ["reproduce", "--table", "I", "--figure", "2"];
-        slurm_matches_local("slurm-reproduce", &args);
+        let made = ["table-i.json", "figure-2.png", "figure-2.svg", "Ap-1.dump"];
+        slurm_matches_local("slurm-reproduce", &args, &made);
     }
 }
 
