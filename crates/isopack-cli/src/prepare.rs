@@ -1,7 +1,9 @@
 //! `isopack prepare`: one of the paper's states (`--state D --n 4000`) or a
 //! procedure file, for one or more seeds, through isopack-prep's cached
 //! pipeline; each final packing is written as a snapshot
-//! `OUT/<procedure>-<seed>.isnap` with its provenance.
+//! `OUT/<procedure>-<seed>.isnap` with its provenance. With `--slurm`, one
+//! SLURM array task per seed into the shared `OUT/cache`, then a collect
+//! job that writes every snapshot (`isopack_cli::slurm`).
 
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
@@ -9,6 +11,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use anyhow::{bail, Context};
 use clap::Args;
 use isopack_analysis::RunProvenance;
+use isopack_cli::slurm::{self, SlurmArgs};
 use isopack_cli::Progress;
 use isopack_core::Packing;
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
@@ -38,6 +41,10 @@ pub struct PrepareArgs {
     /// Number of samples (seeds).
     #[arg(long, default_value_t = 1)]
     pub samples: usize,
+    /// The seeds, FIRST..LAST with both ends included (`1..8`: eight
+    /// samples, seeds 1 to 8); instead of --seed and --samples.
+    #[arg(long, value_name = "FIRST..LAST", conflicts_with_all = ["seed", "samples"])]
+    pub seeds: Option<String>,
     /// Samples run at once, one thread each [default: the machine's cores].
     #[arg(long)]
     pub threads: Option<usize>,
@@ -53,6 +60,41 @@ pub struct PrepareArgs {
     /// Print the procedure as TOML (a procedure file) and stop.
     #[arg(long)]
     pub print_procedure: bool,
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
+}
+
+impl PrepareArgs {
+    /// The seeds of every sample: `--seeds`, or `--seed` and `--samples`.
+    fn all_seeds(&self) -> anyhow::Result<Vec<u64>> {
+        let (first, count) = match &self.seeds {
+            Some(range) => seed_range(range)?,
+            None => (self.seed, self.samples as u64),
+        };
+        if count == 0 {
+            bail!("--samples must be at least 1");
+        }
+        if first.checked_add(count - 1).is_none() {
+            bail!(
+                "--seed {first}: the last sample's seed (seed + {}) overflows u64",
+                count - 1
+            );
+        }
+        Ok((0..count).map(|k| first + k).collect())
+    }
+}
+
+/// `FIRST..LAST` (both included) as the first seed and the count.
+fn seed_range(text: &str) -> anyhow::Result<(u64, u64)> {
+    let bad = || anyhow::anyhow!("--seeds {text}: expected FIRST..LAST, e.g. 1..8 (seeds 1 to 8)");
+    let (first, last) = text.split_once("..").ok_or_else(bad)?;
+    let parse = |s: &str| s.trim().parse::<u64>().map_err(|_| bad());
+    let (first, last) = (parse(first)?, parse(last)?);
+    if last < first {
+        bail!("--seeds {text}: the last seed is below the first");
+    }
+    let count = (last - first).checked_add(1).ok_or_else(bad)?;
+    Ok((first, count))
 }
 
 /// Runs `isopack prepare`.
@@ -68,14 +110,25 @@ pub fn run(args: &PrepareArgs) -> anyhow::Result<()> {
     let Some(out) = &args.out else {
         bail!("--out DIR is required");
     };
-    if args.samples == 0 {
-        bail!("--samples must be at least 1");
-    }
+    let mut seeds = args.all_seeds()?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
     let pipeline = Pipeline::new(out.join("cache"));
-    let seeds: Vec<u64> = (0..args.samples as u64).map(|k| args.seed + k).collect();
+    if let Some(k) = args.slurm.sample(seeds.len())? {
+        seeds = vec![seeds[k]];
+    }
     for &seed in &seeds {
         prune_cache(&pipeline, &procedure, seed, args.fresh)?;
+    }
+    if args.slurm.submits() {
+        // `--fresh` has emptied every sample's cache here, once: the jobs
+        // must not repeat it (the collect job would rebuild every step).
+        let array = slurm::Array {
+            out,
+            samples: seeds.len(),
+            collects: "every snapshot",
+            done_here: &["--fresh"],
+        };
+        return output::line(&slurm::submit(&args.slurm, &array)?);
     }
     let threads = args
         .threads

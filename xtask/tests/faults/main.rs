@@ -18,3 +18,6 @@ mod kill;
 mod options;
 mod shared;
 mod slurm;
+// The SLURM test tools, shared with isopack-cli's test of `prepare --slurm`.
+#[path = "../../../crates/isopack-cli/tests/it/slurm_jobs.rs"]
+mod slurm_jobs;

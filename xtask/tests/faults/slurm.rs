@@ -20,6 +20,9 @@ use crate::common::{
     assert_cache_whole, assert_same_files, outputs, reproduce_samples, scratch, succeed,
     visible_files,
 };
+use crate::slurm_jobs::{
+    logs, sbatch, slurm_available, submit, tool, wait, wait_completed, QUEUE_TIMEOUT,
+};
 
 /// Samples of the `reproduce-table-iii` and `reproduce` runs.
 const SMALL_SAMPLES: usize = 2;
@@ -27,36 +30,6 @@ const SMALL_SAMPLES: usize = 2;
 const SAMPLES: usize = 4;
 /// The reproduction's first seed (its default): sample K has seed 1 + K.
 const FIRST_SEED: u64 = 1;
-/// Longest wait for a job to leave the queue.
-const QUEUE_TIMEOUT: Duration = Duration::from_secs(300);
-
-/// True when a SLURM controller answers with a usable node; false (with a
-/// message) when `sbatch` is absent. Installed but down is a failure:
-/// `.ci/slurm-up.sh` starts it.
-fn slurm_available() -> bool {
-    if Command::new("sbatch").arg("--version").output().is_err() {
-        eprintln!(
-            "SKIPPED slurm tests: sbatch not found (.ci/slurm-up.sh installs and starts SLURM)"
-        );
-        return false;
-    }
-    let states = tool(Command::new("sinfo").args(["-h", "-o", "%T"]));
-    assert!(
-        states
-            .lines()
-            .any(|s| ["idle", "mixed", "allocated"].contains(&s.trim())),
-        "sbatch is installed but no SLURM node is up (sinfo: {states:?}): run .ci/slurm-up.sh"
-    );
-    true
-}
-
-/// Runs a SLURM tool; panics with its standard error if it fails.
-fn tool(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("SLURM tool starts");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{cmd:?} failed: {stderr}");
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 /// The local run of the same seeds, made once: its outputs.
 fn local() -> &'static BTreeMap<String, Vec<u8>> {
@@ -75,81 +48,6 @@ fn outputs_without_slurm(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     files
 }
 
-/// Submits `command` (a reproduction into `dir`) with `--slurm`; returns
-/// the array's and the collect job's ids, read from what it prints.
-fn submit(mut command: Command) -> (String, String) {
-    let out = command.arg("--slurm").output().expect("xtask starts");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "--slurm failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let id = |label: &str| {
-        stdout
-            .lines()
-            .find_map(|l| l.strip_prefix(label)?.split(':').next())
-            .unwrap_or_else(|| panic!("no `{label}` line in {stdout}"))
-            .to_owned()
-    };
-    (id("array job "), id("collect job "))
-}
-
-/// `sbatch --parsable options script`: the job id.
-fn sbatch(options: &[String], script: &Path) -> String {
-    let out = tool(
-        Command::new("sbatch")
-            .arg("--parsable")
-            .args(options)
-            .arg(script),
-    );
-    out.trim().split(';').next().expect("a job id").to_owned()
-}
-
-/// Waits until none of `jobs` is queued or running; then their states
-/// (one per array task), as `scontrol` still knows them.
-fn wait(jobs: &[&str], dir: &Path) -> Vec<String> {
-    let start = Instant::now();
-    let list = jobs.join(",");
-    while !tool(Command::new("squeue").args(["-h", "-o", "%i", "-j", &list]))
-        .trim()
-        .is_empty()
-    {
-        if start.elapsed() > QUEUE_TIMEOUT {
-            let queue = tool(&mut Command::new("squeue"));
-            panic!(
-                "jobs {list} still queued after {QUEUE_TIMEOUT:?}:\n{queue}{}",
-                logs(dir)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    }
-    jobs.iter()
-        .flat_map(|job| {
-            let out = Command::new("scontrol")
-                .args(["show", "job", "-o", job])
-                .output()
-                .expect("scontrol starts");
-            String::from_utf8_lossy(&out.stdout)
-                .split_whitespace()
-                .filter_map(|w| w.strip_prefix("JobState=").map(str::to_owned))
-                .collect::<Vec<_>>()
-        })
-        .collect()
-}
-
-/// The jobs' logs, for a failure message.
-fn logs(dir: &Path) -> String {
-    visible_files(&dir.join("slurm"))
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "out"))
-        .map(|p| {
-            let text = std::fs::read_to_string(p).unwrap_or_default();
-            format!("\n--- {}\n{text}", p.display())
-        })
-        .collect()
-}
-
 #[test]
 fn a_slurm_array_collects_the_local_runs_bits() {
     if !slurm_available() {
@@ -164,14 +62,10 @@ fn a_slurm_array_collects_the_local_runs_bits() {
 
 /// Submits `command` (writing into `dir`) with `--slurm`, waits for its
 /// jobs, checks that each completed, and returns the outputs.
-fn run_on_slurm(command: Command, dir: &Path) -> BTreeMap<String, Vec<u8>> {
+fn run_on_slurm(mut command: Command, dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    command.arg("--slurm");
     let (array, collect) = submit(command);
-    let states = wait(&[&array, &collect], dir);
-    assert!(
-        states.iter().all(|s| s == "COMPLETED"),
-        "job states {states:?}{}",
-        logs(dir)
-    );
+    wait_completed(&[&array, &collect], dir);
     comparable(outputs_without_slurm(dir))
 }
 
@@ -284,7 +178,9 @@ fn a_task_cancelled_mid_run_and_resubmitted_gives_the_same_bits() {
     let want = local();
     let steps_per_sample = want.keys().filter(|n| n.starts_with("cache/")).count() / SAMPLES;
     let dir = scratch("slurm-scancel");
-    let (array, collect) = submit(reproduce_samples(&dir, 1, SAMPLES));
+    let mut command = reproduce_samples(&dir, 1, SAMPLES);
+    command.arg("--slurm");
+    let (array, collect) = submit(command);
     // Sample 1 first; the next one if a loaded machine let it finish
     // before the cancel landed.
     let (k, cached) = (1..SAMPLES)
@@ -305,12 +201,7 @@ fn a_task_cancelled_mid_run_and_resubmitted_gives_the_same_bits() {
         &[format!("--dependency=afterok:{task}")],
         &dir.join("slurm/collect.sh"),
     );
-    let states = wait(&[&task, &collect], &dir);
-    assert!(
-        states.iter().all(|s| s == "COMPLETED"),
-        "resubmitted: {states:?}{}",
-        logs(&dir)
-    );
+    wait_completed(&[&task, &collect], &dir);
     let after = sample_steps(&dir, k);
     for (path, modified) in &cached {
         assert_eq!(

@@ -9,3 +9,5 @@ mod info;
 mod prepare;
 mod procedure_edges;
 mod python;
+mod slurm;
+mod slurm_jobs;

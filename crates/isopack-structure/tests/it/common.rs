@@ -1,6 +1,8 @@
 //! Packings built by hand for the tests.
 
 use isopack_core::{fcc, Beads, Cell, ContactRecord, DVec3, Friction, Material, Packing};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// Touching solid fraction of FCC, π/(3√2).
 pub const PHI_FCC: f64 = 0.740_480_489_693_061;
@@ -120,4 +122,14 @@ pub fn free_beads(cell: Cell, s: Vec<DVec3>) -> Packing {
         contacts: Vec::new(),
         material: material(Friction::None),
     }
+}
+
+/// `n` beads uniformly in a cell of edges `lengths` (overlaps allowed),
+/// positions drawn from `seed`: an ideal gas.
+pub fn random_gas(n: usize, lengths: DVec3, seed: u64) -> Packing {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let s = (0..n)
+        .map(|_| DVec3::new(rng.random(), rng.random(), rng.random()))
+        .collect();
+    free_beads(Cell::new(lengths).expect("valid cell"), s)
 }

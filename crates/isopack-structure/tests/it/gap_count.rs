@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::common::{free_beads, PHI_FCC};
+use crate::common::{free_beads, random_gas, PHI_FCC};
 
 /// Pairs (i < j, both selected) and their images closer than `1 + h`
 /// (centre distance, in a), by brute force over the 27 images
@@ -43,16 +43,6 @@ fn direct_count(packing: &Packing, h: f64, selected: &[bool]) -> usize {
 fn direct_z(packing: &Packing, h: f64, selected: &[bool]) -> f64 {
     let beads = selected.iter().filter(|&&b| b).count().max(1);
     2.0 * direct_count(packing, h, selected) as f64 / beads as f64
-}
-
-/// `n` beads uniformly in a cell of edges `lengths` (overlaps allowed),
-/// positions drawn from `seed`.
-fn random_gas(n: usize, lengths: DVec3, seed: u64) -> Packing {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let s = (0..n)
-        .map(|_| DVec3::new(rng.random(), rng.random(), rng.random()))
-        .collect();
-    free_beads(Cell::new(lengths).expect("valid cell"), s)
 }
 
 /// FCC of 4k³ beads at contact, each bead moved by up to `shake` a in each

@@ -5,7 +5,7 @@ use isopack_structure::{gap_coordination, pair_correlation, RadialBins, Structur
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::common::{fcc_at_contact, free_beads};
+use crate::common::{fcc_at_contact, free_beads, random_gas};
 
 /// FCC neighbour shells at contact: (r/a, number of neighbours).
 const FCC_SHELLS: [(f64, f64); 4] = [
@@ -57,11 +57,7 @@ fn fcc_gap_coordination_steps_at_shells() {
 }
 
 fn ideal_gas(n: usize, l: f64, seed: u64) -> Packing {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let s = (0..n)
-        .map(|_| DVec3::new(rng.random(), rng.random(), rng.random()))
-        .collect();
-    free_beads(Cell::cubic(l).expect("valid"), s)
+    random_gas(n, DVec3::splat(l), seed)
 }
 
 /// Uncorrelated points: g = 1 within Poisson noise in every bin, and the
