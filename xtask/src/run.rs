@@ -49,7 +49,7 @@ pub struct RunArgs {
     /// Time limit of each MD compression, in τ.
     #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
     pub max_time: f64,
-    #[command(flatten)]
+    #[command(flatten, next_help_heading = "SLURM")]
     pub slurm: Box<SlurmArgs>,
 }
 

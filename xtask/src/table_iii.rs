@@ -37,8 +37,6 @@ use variant::VariantSpec;
      run's work (n = 4000, 5 samples: 43 min of CPU)"
 )))]
 pub struct TableIiiArgs {
-    #[command(flatten)]
-    run: RunArgs,
     /// Rows of Table III to build, comma-separated, 1–7 in the paper's
     /// order (1: gas 1 kPa = D, 5: QS to 10 kPa, 7: QS to 100 kPa), `all`
     /// or `none`.
@@ -50,6 +48,9 @@ pub struct TableIiiArgs {
     /// (melting length factor ≥ 1). Repeat for several variants.
     #[arg(long = "variant")]
     variants: Vec<String>,
+    /// The run options (last: the SLURM ones close the help).
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 /// What one job builds: a row of Table III or a variant of D.

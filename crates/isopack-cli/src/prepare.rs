@@ -60,7 +60,7 @@ pub struct PrepareArgs {
     /// Print the procedure as TOML (a procedure file) and stop.
     #[arg(long)]
     pub print_procedure: bool,
-    #[command(flatten)]
+    #[command(flatten, next_help_heading = "SLURM")]
     pub slurm: SlurmArgs,
 }
 

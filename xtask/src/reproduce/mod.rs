@@ -22,8 +22,6 @@ use ensemble::{Ensemble, Recipe, Sample};
 /// Options of `reproduce-table-iv`: the run options and the states.
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    #[command(flatten)]
-    run: RunArgs,
     /// States to build, comma-separated: A, A' (or Ap), B, C, D, Z. B
     /// builds on D's packings and C on A's, from the same cache.
     #[arg(long, value_delimiter = ',', default_value = "A,B,C,D")]
@@ -36,6 +34,9 @@ pub struct ReproduceArgs {
     /// paper: 50; its check of the route: 0, no mixing).
     #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     c_collisions: f64,
+    /// The run options (last: the SLURM ones close the help).
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 /// Runs the task.

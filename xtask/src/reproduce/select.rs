@@ -23,8 +23,6 @@ use crate::table_iii::TableIiiArgs;
 /// choose Table IV's states) and what to produce.
 #[derive(Args, Debug)]
 pub struct SelectArgs {
-    #[command(flatten)]
-    iv: ReproduceArgs,
     /// Tables, comma-separated: I, II, III, IV, V, VI, VII, VIII, and
     /// `extra` (A's other numbers: z, Z(5/3), ΔΦ, triangles, tetrahedra).
     #[arg(long, value_delimiter = ',')]
@@ -35,6 +33,10 @@ pub struct SelectArgs {
     /// Every table and every figure (that this build draws).
     #[arg(long)]
     all: bool,
+    /// Table IV's and the run options (last: the SLURM ones close the
+    /// help).
+    #[command(flatten)]
+    iv: ReproduceArgs,
 }
 
 /// A table the command can write.
