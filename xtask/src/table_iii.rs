@@ -534,7 +534,7 @@ mod tests {
     }
 
     #[test]
-    fn the_run_options_default_to_n_1372_here_and_4000_elsewhere() {
+    fn table_iii_defaults_to_n_1372_and_full_to_4000() {
         let args = parse(&[]);
         assert_eq!(args.run.size(), (1372, 2));
         assert_eq!(args.rows, ["all"]);
