@@ -1,12 +1,14 @@
-//! `reproduce-table-iv --slurm` against a real SLURM (issue 18; `.ci/run`
-//! starts a one-node cluster with `.ci/slurm-up.sh`): states A and D, four
-//! samples, one array task each. The collected folder must equal a local
-//! run of the same seeds byte for byte (clock and provenance lines aside,
-//! and without `slurm/`, the scripts, logs and binary copy); and so must a
-//! run whose task was cancelled with `scancel` after its first step file
-//! appeared in the cache, then resubmitted: it resumes from the steps
-//! already cached (their files are not rewritten). Skipped with a message
-//! where `sbatch` is absent.
+//! `--slurm` of every reproduce command against a real SLURM (issue 18;
+//! `.ci/run` starts a one-node cluster with `.ci/slurm-up.sh`):
+//! `reproduce-table-iv` with states A and D, four samples, one array task
+//! each; `reproduce-table-iii` (two rows) and `reproduce` (a table and a
+//! figure) with two. Each collected folder must equal a local run of the
+//! same seeds byte for byte (clock and provenance lines aside, and without
+//! `slurm/`, the scripts, logs and binary copy); and so must a run whose
+//! task was cancelled with `scancel` after its first step file appeared in
+//! the cache, then resubmitted: it resumes from the steps already cached
+//! (their files are not rewritten). Skipped with a message where `sbatch`
+//! is absent.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -18,40 +20,16 @@ use crate::common::{
     assert_cache_whole, assert_same_files, outputs, reproduce_samples, scratch, succeed,
     visible_files,
 };
+use crate::slurm_jobs::{
+    logs, sbatch, slurm_available, submit, tool, wait, wait_completed, QUEUE_TIMEOUT,
+};
+
+/// Samples of the `reproduce-table-iii` and `reproduce` runs.
+const SMALL_SAMPLES: usize = 2;
 
 const SAMPLES: usize = 4;
 /// The reproduction's first seed (its default): sample K has seed 1 + K.
 const FIRST_SEED: u64 = 1;
-/// Longest wait for a job to leave the queue.
-const QUEUE_TIMEOUT: Duration = Duration::from_secs(300);
-
-/// True when a SLURM controller answers with a usable node; false (with a
-/// message) when `sbatch` is absent. Installed but down is a failure:
-/// `.ci/slurm-up.sh` starts it.
-fn slurm_available() -> bool {
-    if Command::new("sbatch").arg("--version").output().is_err() {
-        eprintln!(
-            "SKIPPED slurm tests: sbatch not found (.ci/slurm-up.sh installs and starts SLURM)"
-        );
-        return false;
-    }
-    let states = tool(Command::new("sinfo").args(["-h", "-o", "%T"]));
-    assert!(
-        states
-            .lines()
-            .any(|s| ["idle", "mixed", "allocated"].contains(&s.trim())),
-        "sbatch is installed but no SLURM node is up (sinfo: {states:?}): run .ci/slurm-up.sh"
-    );
-    true
-}
-
-/// Runs a SLURM tool; panics with its standard error if it fails.
-fn tool(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("SLURM tool starts");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{cmd:?} failed: {stderr}");
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 /// The local run of the same seeds, made once: its outputs.
 fn local() -> &'static BTreeMap<String, Vec<u8>> {
@@ -70,84 +48,6 @@ fn outputs_without_slurm(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     files
 }
 
-/// Submits the reproduction of `dir` with `--slurm`; returns the array's
-/// and the collect job's ids, read from what it prints.
-fn submit(dir: &Path) -> (String, String) {
-    let out = reproduce_samples(dir, 1, SAMPLES)
-        .arg("--slurm")
-        .output()
-        .expect("xtask starts");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "--slurm failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let id = |label: &str| {
-        stdout
-            .lines()
-            .find_map(|l| l.strip_prefix(label)?.split(':').next())
-            .unwrap_or_else(|| panic!("no `{label}` line in {stdout}"))
-            .to_owned()
-    };
-    (id("array job "), id("collect job "))
-}
-
-/// `sbatch --parsable options script`: the job id.
-fn sbatch(options: &[String], script: &Path) -> String {
-    let out = tool(
-        Command::new("sbatch")
-            .arg("--parsable")
-            .args(options)
-            .arg(script),
-    );
-    out.trim().split(';').next().expect("a job id").to_owned()
-}
-
-/// Waits until none of `jobs` is queued or running; then their states
-/// (one per array task), as `scontrol` still knows them.
-fn wait(jobs: &[&str], dir: &Path) -> Vec<String> {
-    let start = Instant::now();
-    let list = jobs.join(",");
-    while !tool(Command::new("squeue").args(["-h", "-o", "%i", "-j", &list]))
-        .trim()
-        .is_empty()
-    {
-        if start.elapsed() > QUEUE_TIMEOUT {
-            let queue = tool(&mut Command::new("squeue"));
-            panic!(
-                "jobs {list} still queued after {QUEUE_TIMEOUT:?}:\n{queue}{}",
-                logs(dir)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    }
-    jobs.iter()
-        .flat_map(|job| {
-            let out = Command::new("scontrol")
-                .args(["show", "job", "-o", job])
-                .output()
-                .expect("scontrol starts");
-            String::from_utf8_lossy(&out.stdout)
-                .split_whitespace()
-                .filter_map(|w| w.strip_prefix("JobState=").map(str::to_owned))
-                .collect::<Vec<_>>()
-        })
-        .collect()
-}
-
-/// The jobs' logs, for a failure message.
-fn logs(dir: &Path) -> String {
-    visible_files(&dir.join("slurm"))
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "out"))
-        .map(|p| {
-            let text = std::fs::read_to_string(p).unwrap_or_default();
-            format!("\n--- {}\n{text}", p.display())
-        })
-        .collect()
-}
-
 #[test]
 fn a_slurm_array_collects_the_local_runs_bits() {
     if !slurm_available() {
@@ -155,15 +55,89 @@ fn a_slurm_array_collects_the_local_runs_bits() {
     }
     let want = local();
     let dir = scratch("slurm-array");
-    let (array, collect) = submit(&dir);
-    let states = wait(&[&array, &collect], &dir);
-    assert!(
-        states.iter().all(|s| s == "COMPLETED"),
-        "job states {states:?}{}",
-        logs(&dir)
-    );
-    assert_same_files(&outputs_without_slurm(&dir), want, "SLURM array");
+    let got = run_on_slurm(reproduce_samples(&dir, 1, SAMPLES), &dir);
+    assert_same_files(&got, want, "SLURM array");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Submits `command` (writing into `dir`) with `--slurm`, waits for its
+/// jobs, checks that each completed, and returns the outputs.
+fn run_on_slurm(mut command: Command, dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    command.arg("--slurm");
+    let (array, collect) = submit(command);
+    wait_completed(&[&array, &collect], dir);
+    comparable(outputs_without_slurm(dir))
+}
+
+/// The outputs with the per-job wall seconds of `table-iii.md` (the last
+/// column of its sample table) removed: a clock, not a result.
+fn comparable(mut files: BTreeMap<String, Vec<u8>>) -> BTreeMap<String, Vec<u8>> {
+    if let Some(md) = files.get_mut("table-iii.md") {
+        let text = String::from_utf8(md.clone()).expect("Markdown is UTF-8");
+        let mut in_wall_table = false;
+        let lines: Vec<String> = text
+            .lines()
+            .map(|line| {
+                in_wall_table =
+                    line.starts_with('|') && (in_wall_table || line.ends_with("| wall s |"));
+                match line.trim_end_matches('|').rsplit_once('|') {
+                    Some((kept, _)) if in_wall_table => format!("{kept}|"),
+                    _ => line.to_owned(),
+                }
+            })
+            .collect();
+        *md = lines.join("\n").into_bytes();
+    }
+    files
+}
+
+/// `xtask` with `args` at n = 108, `SMALL_SAMPLES` samples, short
+/// compressions, one sample thread, into `dir`.
+fn small(args: &[&str], dir: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    cmd.args(args)
+        .args(["--n", "108", "--samples", &SMALL_SAMPLES.to_string()])
+        .args(["--max-time", "20", "--threads", "1", "--out"])
+        .arg(dir)
+        .env("RUST_BACKTRACE", "0");
+    cmd
+}
+
+/// `args` run locally and on SLURM give the same files, byte for byte,
+/// among them `made`.
+fn slurm_matches_local(name: &str, args: &[&str], made: &[&str]) {
+    let local = scratch(&format!("{name}-local"));
+    succeed(&mut small(args, &local));
+    let want = comparable(outputs(&local));
+    let dir = scratch(name);
+    let got = run_on_slurm(small(args, &dir), &dir);
+    for file in made {
+        assert!(got.contains_key(*file), "{file} not in {:?}", got.keys());
+    }
+    assert_same_files(&got, &want, name);
+    for d in [local, dir] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn table_iii_on_slurm_collects_the_local_runs_bits() {
+    if slurm_available() {
+        // Row 1 (D) and row 5 (QS to 10 kPa, continuing D's steps).
+        let args = ["reproduce-table-iii", "--rows", "1,5"];
+        let made = ["table-iii.md", "table-iii.json", "iii-5-1.dump"];
+        slurm_matches_local("slurm-table-iii", &args, &made);
+    }
+}
+
+#[test]
+fn reproduce_on_slurm_collects_the_local_runs_bits() {
+    if slurm_available() {
+        // A table and a figure, both of A and A'.
+        let args = ["reproduce", "--table", "I", "--figure", "2"];
+        let made = ["table-i.json", "figure-2.png", "figure-2.svg", "Ap-1.dump"];
+        slurm_matches_local("slurm-reproduce", &args, &made);
+    }
 }
 
 /// Sample `k`'s cache files with their modification times.
@@ -204,7 +178,9 @@ fn a_task_cancelled_mid_run_and_resubmitted_gives_the_same_bits() {
     let want = local();
     let steps_per_sample = want.keys().filter(|n| n.starts_with("cache/")).count() / SAMPLES;
     let dir = scratch("slurm-scancel");
-    let (array, collect) = submit(&dir);
+    let mut command = reproduce_samples(&dir, 1, SAMPLES);
+    command.arg("--slurm");
+    let (array, collect) = submit(command);
     // Sample 1 first; the next one if a loaded machine let it finish
     // before the cancel landed.
     let (k, cached) = (1..SAMPLES)
@@ -225,12 +201,7 @@ fn a_task_cancelled_mid_run_and_resubmitted_gives_the_same_bits() {
         &[format!("--dependency=afterok:{task}")],
         &dir.join("slurm/collect.sh"),
     );
-    let states = wait(&[&task, &collect], &dir);
-    assert!(
-        states.iter().all(|s| s == "COMPLETED"),
-        "resubmitted: {states:?}{}",
-        logs(&dir)
-    );
+    wait_completed(&[&task, &collect], &dir);
     let after = sample_steps(&dir, k);
     for (path, modified) in &cached {
         assert_eq!(
