@@ -140,6 +140,11 @@ pub struct MdParams {
     pub frozen: Vec<bool>,
     /// Constant external forces on chosen beads.
     pub external_forces: Vec<ExternalForce>,
+    /// `Some(pairs)`: only these bead pairs (i, j) may be in contact, in any
+    /// order; every other pair passes through (App. E's runs with only the
+    /// pre-existing contacts). `None`: every pair that touches.
+    #[serde(default)]
+    pub contacts_only_between: Option<Vec<(u32, u32)>>,
     /// Threads of the contact loop (the engine owns its rayon pool when > 1).
     /// Each thread sums the forces of its own share of the pairs, so results
     /// are bitwise reproducible for a given number of threads, and differ
@@ -150,7 +155,7 @@ pub struct MdParams {
 impl MdParams {
     /// Defaults: dt = 0.1 √(m/K_N(h*)), isotropic pressure 1 with M = n·m and
     /// no strain-rate cap, skin 0.1 a, overlap limit 0.05 a, nothing frozen,
-    /// no external force, one thread.
+    /// no external force, every pair may touch, one thread.
     pub fn new(material: Material) -> Self {
         MdParams {
             material,
@@ -160,6 +165,7 @@ impl MdParams {
             max_overlap: 0.05,
             frozen: Vec::new(),
             external_forces: Vec::new(),
+            contacts_only_between: None,
             threads: 1,
         }
     }

@@ -23,6 +23,7 @@ use rayon::ThreadPool;
 
 pub(crate) use forces::BeadView;
 use forces::{evaluate_contacts, Accumulator};
+pub(crate) use slots::AllowedPairs;
 pub(crate) use slots::Contact;
 use slots::ContactStore;
 
@@ -52,6 +53,12 @@ impl ContactLoop {
             store: ContactStore::default(),
             acc: vec![Accumulator::default(); chunks.max(1)],
         }
+    }
+
+    /// Only `allowed` pairs get contact slots from the next
+    /// [`restore`](Self::restore) on.
+    pub fn only_between(&mut self, allowed: AllowedPairs) {
+        self.store.allowed = allowed;
     }
 
     /// Keeps the histories given by contact records (a packing being

@@ -158,16 +158,15 @@ impl Contacts {
         self.history.reserve(len.div_ceil(LANES));
     }
 
-    /// Lists the pairs still without a slot as the candidates (after the
-    /// slots of a list build are opened).
-    fn watch_the_rest(&mut self) {
+    /// Lists the pairs still without a slot, and allowed to touch, as the
+    /// candidates (after the slots of a list build are opened).
+    fn watch_the_rest(&mut self, allowed: &AllowedPairs) {
         self.candidates.clear();
         self.candidate_pair.clear();
         for k in 0..self.pairs() {
-            if self.slot[k] == self.unslotted() {
-                let image = self.pairs.image_of(k);
-                self.candidates
-                    .push(self.pairs.i[k], self.pairs.j[k], image);
+            let (i, j) = (self.pairs.i[k], self.pairs.j[k]);
+            if self.slot[k] == self.unslotted() && allowed.may_touch(i, j) {
+                self.candidates.push(i, j, self.pairs.image_of(k));
                 self.candidate_pair.push(k as u32);
             }
         }
@@ -257,6 +256,31 @@ fn store_lanes(column: &mut [f64], start: usize, lanes: &[f64; LANES], len: usiz
     }
 }
 
+/// The pairs that may be in contact: all, or a set (App. E's runs with only
+/// the pre-existing contacts).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct AllowedPairs(Option<Vec<(u32, u32)>>);
+
+impl AllowedPairs {
+    /// `None`: every pair; `Some(pairs)`: those, each in either order.
+    pub(crate) fn new(pairs: Option<&[(u32, u32)]>) -> Self {
+        AllowedPairs(pairs.map(|pairs| {
+            let mut sorted: Vec<(u32, u32)> =
+                pairs.iter().map(|&(i, j)| (i.min(j), i.max(j))).collect();
+            sorted.sort_unstable();
+            sorted.dedup();
+            sorted
+        }))
+    }
+
+    /// Whether pair `i < j` may touch.
+    fn may_touch(&self, i: u32, j: u32) -> bool {
+        self.0
+            .as_ref()
+            .is_none_or(|set| set.binary_search(&(i, j)).is_ok())
+    }
+}
+
 /// Contact data of the whole list: one [`Contacts`] per chunk of the contact
 /// loop (consecutive runs of pairs), and the scratch of a rebuild.
 #[derive(Debug, Clone, Default)]
@@ -264,6 +288,8 @@ pub(super) struct ContactStore {
     pub(super) chunks: Vec<Contacts>,
     /// Histories of touching pairs, kept across a rebuild.
     carry: Vec<(u32, u32, ContactHistory)>,
+    /// The pairs that may get a slot.
+    pub(super) allowed: AllowedPairs,
 }
 
 impl ContactStore {
@@ -322,7 +348,7 @@ impl ContactStore {
     /// chunks. Each stashed contact (i, j) is looked up in row i, a few
     /// pairs (the neighbours of one bead within the list's range): time
     /// linear in the number of contacts. Stashed pairs absent from the new
-    /// list are dropped.
+    /// list, or not allowed to touch, are dropped.
     pub(super) fn restore(&mut self, pairs: &[NeighborPair], rows: &[u32], chunks: usize) {
         let chunk_len = pairs.len().div_ceil(chunks).max(1);
         self.chunks.resize_with(chunks, Contacts::default);
@@ -331,6 +357,9 @@ impl ContactStore {
             contacts.relisted(&pairs[first..(first + chunk_len).min(pairs.len())]);
         }
         for (i, j, history) in &self.carry {
+            if !self.allowed.may_touch(*i, *j) {
+                continue;
+            }
             let i = *i as usize;
             let Some(&[start, end]) = rows.get(i..i + 2) else {
                 continue;
@@ -341,7 +370,10 @@ impl ContactStore {
                 self.chunks[k / chunk_len].open(k % chunk_len, history);
             }
         }
-        self.chunks.iter_mut().for_each(Contacts::watch_the_rest);
+        let allowed = &self.allowed;
+        self.chunks
+            .iter_mut()
+            .for_each(|c| c.watch_the_rest(allowed));
         self.carry.clear();
     }
 }

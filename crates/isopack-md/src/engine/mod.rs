@@ -11,7 +11,7 @@ use isopack_contact::HertzMindlin;
 use isopack_core::{Cell, Material, Packing};
 use rayon::ThreadPool;
 
-use crate::contacts::{BeadView, ContactLoop};
+use crate::contacts::{AllowedPairs, BeadView, ContactLoop};
 use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport, Stall};
 use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
@@ -133,6 +133,9 @@ impl Md {
             time: 0.0,
         };
         md.contacts.stash_records(&contacts);
+        (md.contacts).only_between(AllowedPairs::new(
+            md.params.contacts_only_between.as_deref(),
+        ));
         md.relist()?;
         md.evaluate_forces(0.0)?;
         md.cell_accel = md.cell_acceleration(md.volume_stress_kinetic());

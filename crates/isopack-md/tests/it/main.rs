@@ -14,5 +14,6 @@ mod history;
 mod invariance;
 mod lattice;
 mod memory;
+mod only_between;
 mod strain_rate;
 mod stress;
