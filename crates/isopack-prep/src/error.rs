@@ -69,6 +69,14 @@ pub enum PrepError {
         /// Their centre distance after dilation, in a.
         distance: f64,
     },
+    /// An App. E test names a mechanism the packing does not have.
+    #[error("mechanism of bead {bead}: {problem}")]
+    Mechanism {
+        /// The mobile bead.
+        bead: u32,
+        /// What is wrong.
+        problem: String,
+    },
     /// A step record could not be encoded.
     #[error("step record: {0}")]
     Record(#[from] serde_json::Error),

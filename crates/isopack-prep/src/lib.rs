@@ -56,6 +56,7 @@
 
 mod cache;
 mod error;
+mod mechanism;
 mod outcome;
 mod procedure;
 mod run;
@@ -67,6 +68,10 @@ mod variants;
 
 pub use cache::{step_key, ENGINE_REVISION};
 pub use error::PrepError;
+pub use mechanism::{
+    free_rolling, run_mechanism, ContactSet, FreeRolling, Mechanism, MechanismRun, MechanismTest,
+    TrajectoryPoint, Verdict, CENTRIFUGAL_RATIO, RELEASE_RATIO,
+};
 pub use outcome::{Collisions, LsInterval, StepOutcome};
 pub use procedure::{Procedure, Quench, Step};
 pub use run::{Event, Pipeline, StepRecord};

@@ -129,6 +129,27 @@ impl Step {
         !matches!(self, Step::Gas { .. })
     }
 
+    /// The MD parameters a `Compress` step runs `n` beads with (its
+    /// material, P = 1 in its own pressure unit, its I cap and cell mass);
+    /// `None` for the other steps. A packing this step made continues
+    /// under them at its own stress (App. E's tests).
+    pub fn md_params(&self, n: usize) -> Option<isopack_md::MdParams> {
+        match self {
+            Step::Compress {
+                material,
+                max_inertia_number,
+                cell_mass_per_bead,
+                ..
+            } => Some(crate::steps::compress_params(
+                *material,
+                n,
+                *max_inertia_number,
+                *cell_mass_per_bead,
+            )),
+            _ => None,
+        }
+    }
+
     /// The compression that ends `state`'s procedure.
     fn compress(state: State, max_time: f64) -> Step {
         Step::Compress {

@@ -159,6 +159,24 @@ impl Dynamics {
     }
 }
 
+/// The MD parameters of a compression of `n` beads: `material`, isotropic
+/// stress P = 1 (its own pressure unit) with the step's I cap and cell
+/// mass per bead (M = n·m when `None`), the engine's other defaults.
+pub(crate) fn compress_params(
+    material: Material,
+    n: usize,
+    max_inertia_number: Option<f64>,
+    cell_mass_per_bead: Option<f64>,
+) -> MdParams {
+    let mut params = MdParams::new(material);
+    params.cell = CellControl::Stress(StressControl {
+        max_inertia_number,
+        cell_mass: cell_mass_per_bead.map(|m| m * n as f64),
+        ..StressControl::isotropic(1.0)
+    });
+    params
+}
+
 /// Stress-controlled MD at P = 1, in the units of `material`'s pressure,
 /// from rest until equilibrium or `max_time`; records the largest elastic
 /// pressure seen at the checks (an overshoot of P while the packing jams).
@@ -172,13 +190,12 @@ fn compress(
         step: "compress".into(),
         source,
     };
-    let n = input.n() as f64;
-    let mut params = MdParams::new(material);
-    params.cell = CellControl::Stress(StressControl {
-        max_inertia_number: dynamics.max_inertia_number,
-        cell_mass: dynamics.cell_mass_per_bead.map(|m| m * n),
-        ..StressControl::isotropic(1.0)
-    });
+    let params = compress_params(
+        material,
+        input.n(),
+        dynamics.max_inertia_number,
+        dynamics.cell_mass_per_bead,
+    );
     let mut md = Md::new(in_pressure_units(&input, material), params).map_err(md_error)?;
     md.zero_velocities();
     let mut peak_pressure = f64::NEG_INFINITY;

@@ -4,10 +4,10 @@
 //! production time step (issue 15: is ζ = 0.98 the damping the paper has?).
 
 use isopack_contact::HertzMindlin;
-use isopack_core::{Beads, Cell, DVec3, Friction, Material, Packing};
+use isopack_core::{Friction, Material};
 use isopack_md::{CellControl, Md, MdParams, TimeStep};
 
-use crate::common::glass;
+use crate::common::{glass, head_on};
 
 /// What one collision gave.
 struct Collision {
@@ -19,20 +19,7 @@ struct Collision {
 /// Two free beads in a large fixed cell, approaching head-on at relative
 /// speed `v`, run until they separate.
 fn collide(material: Material, v: f64, time_step: TimeStep) -> Collision {
-    let cell = Cell::cubic(5.0).unwrap();
-    let s = vec![
-        DVec3::new(0.3, 0.5, 0.5),
-        DVec3::new(0.3 + 1.02 / 5.0, 0.5, 0.5),
-    ];
-    let mut beads = Beads::at_rest(s);
-    beads.vel[0] = DVec3::new(0.5 * v, 0.0, 0.0);
-    beads.vel[1] = DVec3::new(-0.5 * v, 0.0, 0.0);
-    let packing = Packing {
-        cell,
-        beads,
-        contacts: Vec::new(),
-        material,
-    };
+    let packing = head_on(material, v);
     let mut params = MdParams::new(material);
     params.cell = CellControl::Fixed;
     params.time_step = time_step;

@@ -3,7 +3,7 @@
 
 use std::sync::OnceLock;
 
-use isopack_core::{DVec3, Friction, Material, Packing};
+use isopack_core::{Beads, Cell, DVec3, Friction, Material, Packing};
 use isopack_md::{compressed_random_packing, random_loose_packing};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -11,6 +11,25 @@ use rand_chacha::ChaCha8Rng;
 /// Glass at 10 kPa: κ = 39000, ν = 0.3.
 pub fn glass(friction: Friction, zeta: f64) -> Material {
     Material::from_kappa(39000.0, 0.3, friction, zeta).unwrap()
+}
+
+/// Two free beads in a fixed 5 a cube, 0.02 a apart, approaching head-on
+/// along x at relative speed `v`.
+pub fn head_on(material: Material, v: f64) -> Packing {
+    let cell = Cell::cubic(5.0).unwrap();
+    let s = vec![
+        DVec3::new(0.3, 0.5, 0.5),
+        DVec3::new(0.3 + 1.02 / 5.0, 0.5, 0.5),
+    ];
+    let mut beads = Beads::at_rest(s);
+    beads.vel[0] = DVec3::new(0.5 * v, 0.0, 0.0);
+    beads.vel[1] = DVec3::new(-0.5 * v, 0.0, 0.0);
+    Packing {
+        cell,
+        beads,
+        contacts: Vec::new(),
+        material,
+    }
 }
 
 /// `n` non-overlapping beads at rest at solid fraction `phi`.

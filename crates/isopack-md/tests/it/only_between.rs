@@ -5,27 +5,17 @@
 
 use std::collections::BTreeSet;
 
-use isopack_core::{Beads, Cell, DVec3, Friction, Packing};
+use isopack_core::{DVec3, Friction};
 use isopack_md::{CellControl, Md, MdParams};
 
-use crate::common::{dense_frictional, glass, stir};
+use crate::common::{dense_frictional, glass, head_on, stir};
 
 /// Two beads approaching head-on at relative speed 1 in a fixed cell; the
 /// number of steps in which they touch over a time that would see them
 /// collide and part.
 fn steps_touching(allowed: Option<Vec<(u32, u32)>>) -> (usize, DVec3) {
-    let cell = Cell::cubic(5.0).unwrap();
-    let s = vec![DVec3::new(0.3, 0.5, 0.5), DVec3::new(0.5, 0.5, 0.5)];
-    let mut beads = Beads::at_rest(s);
-    beads.vel[0] = DVec3::new(0.5, 0.0, 0.0);
-    beads.vel[1] = DVec3::new(-0.5, 0.0, 0.0);
     let material = glass(Friction::Coulomb(0.3), 0.0);
-    let packing = Packing {
-        cell,
-        beads,
-        contacts: Vec::new(),
-        material,
-    };
+    let packing = head_on(material, 1.0);
     let mut params = MdParams::new(material);
     params.cell = CellControl::Fixed;
     params.contacts_only_between = allowed;
