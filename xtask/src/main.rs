@@ -2,6 +2,7 @@
 //!
 //! `main` only dispatches; each task lives in its own module.
 
+mod appendix_e;
 mod bench_ed;
 mod bench_md;
 mod bench_neighbors;
@@ -30,6 +31,8 @@ enum Task {
     Reproduce(reproduce::select::SelectArgs),
     /// Build Table III's D variants (other pressures, ζ, I_max; quasi-static compression from D) and any --variant of D, beside the paper.
     ReproduceTableIii(table_iii::TableIiiArgs),
+    /// App. E's stability tests of divalent mechanisms and Fig. 12 (what `reproduce --figure 12` runs), with fewer tests or turns.
+    AppendixE(appendix_e::AppendixEArgs),
     /// Draw the paper's figures from finished packings written as LAMMPS dumps.
     FiguresFromDumps(figures::FiguresFromDumpsArgs),
     /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity).
@@ -44,6 +47,7 @@ fn main() -> anyhow::Result<()> {
         Task::ReproduceTableIv(args) => reproduce::run(args),
         Task::Reproduce(args) => reproduce::select::run(args),
         Task::ReproduceTableIii(args) => table_iii::run(args),
+        Task::AppendixE(args) => appendix_e::run(args),
         Task::FiguresFromDumps(args) => figures::run_from_dumps(args),
         Task::Bench { target } => match target.as_str() {
             // One arm per benchmark module: `"md" => bench_md::run(),`

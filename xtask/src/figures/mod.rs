@@ -5,7 +5,8 @@
 //!
 //! Figures: 1 (Φ of A and A' against n^(−1/2)), 2 and 11 (P(f)), 3 and 5
 //! (g(r)), 4 and 6–9 (z(h) and its power laws), 10 (tan α of divalent
-//! beads). Fig. 12 (App. E, stability tests of divalent beads) is not made.
+//! beads). Fig. 12 (App. E, stability tests of divalent beads) runs MD
+//! tests of its own: `crate::appendix_e` draws it.
 //! Definition II (rattlers fixed onto the backbone) does not exist yet, so
 //! the curves of definitions I (all beads) and III (backbone only) are
 //! drawn where the paper shows I and II.
@@ -15,7 +16,7 @@ mod dev;
 mod divalent;
 mod forces;
 mod gaps;
-mod output;
+pub(crate) mod output;
 mod pair;
 #[cfg(test)]
 mod tests;
@@ -63,7 +64,9 @@ pub fn needs(number: u32) -> anyhow::Result<Vec<(State, Option<usize>)>> {
         8 => run(&[B]),
         9 => run(&[C]),
         10 => run(&[C, D]),
-        12 => bail!("figure 12 (App. E, stability tests of divalent beads) is not implemented"),
+        // App. E's tests start from D (and D compressed to 10 kPa, which
+        // `crate::appendix_e` builds itself).
+        12 => run(&[D]),
         other => bail!("the paper has no figure {other} (figures 1 to 12)"),
     })
 }
@@ -108,6 +111,7 @@ pub fn write(number: u32, samples: &[FigureSample<'_>], out: &Path) -> anyhow::R
         6 => gaps::figure_6(&wanted, &of)?,
         7..=9 => gaps::figure_7_to_9(number, wanted[0].0, &of(wanted[0].0))?,
         10 => divalent::figure_10(&wanted, &of)?,
+        12 => bail!("figure 12 runs App. E's MD tests: `crate::appendix_e::write` draws it"),
         _ => unreachable!("needs() refused figure {number}"),
     };
     output::write_files(number, &drawn.figure, out)?;

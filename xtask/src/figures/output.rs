@@ -9,7 +9,7 @@ use isopack_plot::Figure;
 
 /// Writes `figure-<number>.svg`, `.png` and `.csv` into `out` (created if
 /// missing), each atomically.
-pub(super) fn write_files(number: u32, figure: &Figure, out: &Path) -> anyhow::Result<()> {
+pub(crate) fn write_files(number: u32, figure: &Figure, out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let path = |ext: &str| out.join(format!("figure-{number}.{ext}"));
     isopack_io::write_text(path("svg"), &figure.svg()?)?;
@@ -48,7 +48,7 @@ pub(super) fn delta(ours: Stat, value: f64, err: Option<f64>) -> String {
 }
 
 /// A Markdown table from a header and rows.
-pub(super) fn table(header: &[&str], rows: &[Vec<String>]) -> String {
+pub(crate) fn table(header: &[&str], rows: &[Vec<String>]) -> String {
     let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
     let head: Vec<String> = header.iter().map(|h| h.to_string()).collect();
     let rule: Vec<String> = header.iter().map(|_| "---".to_string()).collect();

@@ -112,10 +112,7 @@ fn a_figure_without_its_states_is_refused() {
         needs(13).unwrap_err().to_string(),
         "the paper has no figure 13 (figures 1 to 12)"
     );
-    assert!(needs(12)
-        .unwrap_err()
-        .to_string()
-        .contains("not implemented"));
+    assert_eq!(needs(12).unwrap(), [(State::D, None)]);
     assert_eq!(
         needs(1).unwrap(),
         [(State::A, None), (State::A, Some(1372)), (State::Ap, None)]

@@ -117,8 +117,21 @@ pub fn run(args: SelectArgs) -> anyhow::Result<()> {
     }
     let all_samples: Vec<FigureSample<'_>> = ensembles.values().flat_map(figure_samples).collect();
     for &number in &figures {
-        let md = figures::write(number, &all_samples, &args.run.out)
-            .with_context(|| format!("figure {number}"))?;
+        let md = if number == 12 {
+            crate::appendix_e::write(&crate::appendix_e::Options {
+                out: &args.run.out,
+                n,
+                samples,
+                seed: args.run.seed,
+                max_time: args.run.max_time,
+                threads: args.run.threads,
+                tests: crate::appendix_e::TESTS_PER_PRESSURE,
+                turns: crate::appendix_e::TURNS,
+            })
+        } else {
+            figures::write(number, &all_samples, &args.run.out)
+        }
+        .with_context(|| format!("figure {number}"))?;
         crate::stdout::line(format_args!("{md}"))?;
         written.push(format!("figure-{number}"));
     }
