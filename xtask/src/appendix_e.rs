@@ -14,6 +14,8 @@
 //! what is done, each marked with its number of tests.
 
 mod report;
+#[cfg(test)]
+mod tests;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
