@@ -242,7 +242,8 @@ fn test_json(context: &Context<'_>, d: &Done) -> serde_json::Value {
 
 /// Fig. 12: each pre-existing-contacts test's path of i's centre in the
 /// plane orthogonal to e, in units of its D (the free motion is the unit
-/// circle), solid at 1 kPa, dashed at 10 kPa.
+/// circle), solid at 1 kPa, dashed at 10 kPa; square, so circles look
+/// round.
 fn figure_12(context: &Context<'_>, done: &[Done]) -> anyhow::Result<Figure> {
     let circle = (0..=120).map(|k| {
         let phi = std::f64::consts::TAU * k as f64 / 120.0;
@@ -253,7 +254,7 @@ fn figure_12(context: &Context<'_>, done: &[Done]) -> anyhow::Result<Figure> {
         Axis::linear("x / D", -1.6, 1.6)?,
         Axis::linear("y / D", -1.6, 1.6)?,
     )
-    .sized(1000, 900)?
+    .sized(1000, 1000)?
     .with(Series::new(
         "E1–E2: circle of radius D",
         Mark::Points,

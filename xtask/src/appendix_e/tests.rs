@@ -120,7 +120,7 @@ fn a_cached_test_is_read_back_and_the_report_is_written() {
     let reader = png::Decoder::new(std::io::Cursor::new(png))
         .read_info()
         .unwrap();
-    assert_eq!((reader.info().width, reader.info().height), (1000, 900));
+    assert_eq!((reader.info().width, reader.info().height), (1000, 1000));
     assert!(out.join("figure-12.csv").exists() && out.join("figure-12.svg").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
