@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use anyhow::Context as _;
-use isopack_plot::{Axis, Figure, Mark, Series};
+use isopack_plot::{Axis, Figure, Legend, Mark, Series};
 use isopack_prep::{ContactSet, Verdict};
 use serde_json::json;
 
@@ -255,6 +255,8 @@ fn figure_12(context: &Context<'_>, done: &[Done]) -> anyhow::Result<Figure> {
         Axis::linear("y / D", -1.6, 1.6)?,
     )
     .sized(1000, 1000)?
+    // The paths start at (1, 0) and turn counter-clockwise.
+    .legend_at(Legend::LowerLeft)
     .with(Series::new(
         "E1–E2: circle of radius D",
         Mark::Points,
