@@ -30,7 +30,8 @@ pub struct SelectArgs {
     /// Figures, comma-separated: 1 to 12.
     #[arg(long, value_delimiter = ',')]
     figure: Vec<u32>,
-    /// Every table and every figure (that this build draws).
+    /// Every table and Figs. 1–11 (Fig. 12 runs App. E's MD tests, hours at
+    /// n = 4000: ask for it with `--figure 12`).
     #[arg(long)]
     all: bool,
     /// Table IV's and the run options (last: the SLURM ones close the
@@ -113,8 +114,21 @@ pub fn run(args: SelectArgs) -> anyhow::Result<()> {
     }
     let all_samples: Vec<FigureSample<'_>> = ensembles.values().flat_map(figure_samples).collect();
     for &number in &figures {
-        let md = figures::write(number, &all_samples, &run.out)
-            .with_context(|| format!("figure {number}"))?;
+        let md = if number == 12 {
+            crate::appendix_e::write(&crate::appendix_e::Options {
+                out: &run.out,
+                n,
+                samples,
+                seed: run.seed,
+                max_time: run.max_time,
+                threads: run.threads,
+                tests: crate::appendix_e::TESTS_PER_PRESSURE,
+                turns: crate::appendix_e::TURNS,
+            })
+        } else {
+            figures::write(number, &all_samples, &run.out)
+        }
+        .with_context(|| format!("figure {number}"))?;
         crate::stdout::line(format_args!("{md}"))?;
         written.push(format!("figure-{number}"));
     }
