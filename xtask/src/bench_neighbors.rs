@@ -1,30 +1,40 @@
-//! `cargo xtask bench neighbors`: time of a full Verlet-list build and of the
-//! validity check, n = 4000 uniformly random beads (seeded SplitMix64) in a
-//! cube at Φ = 0.45 and Φ = 0.64, cutoff 1, skin 0.1, one thread (and the
-//! build once more with the parallel search on rayon's global pool).
+//! `cargo xtask bench neighbors [--n N]`: time of a full Verlet-list build
+//! and of the validity check, n = 4000 (or N) uniformly random beads (seeded
+//! SplitMix64) in a cube at Φ = 0.45 and Φ = 0.64, cutoff 1, skin 0.1, one
+//! thread (and the build once more with the parallel search on rayon's
+//! global pool).
 //!
 //! `us` is the mean on-CPU time of the calling thread per operation over
 //! many repetitions (`/proc/thread-self/schedstat`, Linux), so time the
 //! scheduler gives to other processes on this shared machine does not
-//! count; `wall_us_min` is the fastest single wall-clock repetition.
+//! count; `wall_us_min` is the fastest single wall-clock repetition;
+//! `ns_per_bead` is `us` over n (flat in n for a linear cost). The
+//! repetitions shrink as 1/n (at least 3 builds), so every size runs about
+//! as long; `peak_rss_mib` is the process's peak resident set over one Φ
+//! (positions, list and binning; `VmHWM`).
 
 use anyhow::Context;
 use isopack_core::{Cell, DVec3};
 use isopack_neighbors::VerletList;
 
-const N: usize = 4000;
+use crate::bench_size::scaled_repeats;
+
 const SEED: u64 = 2007;
 const SKIN: f64 = 0.1;
 /// Timed repetitions of a build and of a validity check: each batch lasts
-/// well over a scheduler tick, at which the on-CPU clock advances.
+/// well over a scheduler tick, at which the on-CPU clock advances. These
+/// are the counts at n = 4000; other sizes scale them as 1/n.
 const BUILD_REPEATS: usize = 400;
 const CHECK_REPEATS: usize = 40_000;
 
-/// Runs the benchmark and prints one JSON object per line.
-pub fn run() -> anyhow::Result<()> {
+/// Runs the benchmark on `n` beads and prints one JSON object per line.
+pub fn run(n: usize) -> anyhow::Result<()> {
+    let build_repeats = scaled_repeats(BUILD_REPEATS, n, 3);
+    let check_repeats = scaled_repeats(CHECK_REPEATS, n, 30);
     for phi in [0.45, 0.64] {
-        let cell = Cell::cubic_for_solid_fraction(N, 1.0, phi)?;
-        let s = uniform_positions(N, SEED);
+        crate::peak_memory::reset()?;
+        let cell = Cell::cubic_for_solid_fraction(n, 1.0, phi)?;
+        let s = uniform_positions(n, SEED);
         let mut list = VerletList::new(1.0, SKIN)?;
         list.build(&cell, &s)?;
         // With the parallel search the calling thread's on-CPU time means
@@ -34,29 +44,32 @@ pub fn run() -> anyhow::Result<()> {
             ("neighbors.build_parallel", true),
         ] {
             list.set_parallel(parallel);
-            let timing = time_us(BUILD_REPEATS, || list.build(&cell, &s).context("build"))?;
-            print_line(name, phi, BUILD_REPEATS, timing, list.pairs().len())?;
+            let timing = time_us(build_repeats, || list.build(&cell, &s).context("build"))?;
+            print_line(name, phi, build_repeats, timing, (n, list.pairs().len()))?;
         }
         let moved: Vec<DVec3> = s.iter().map(|&si| si + DVec3::splat(1e-4)).collect();
-        let timing = time_us(CHECK_REPEATS, || {
+        let timing = time_us(check_repeats, || {
             std::hint::black_box(list.is_valid(&cell, &moved));
             Ok(())
         })?;
         let name = "neighbors.is_valid";
-        print_line(name, phi, CHECK_REPEATS, timing, list.pairs().len())?;
+        print_line(name, phi, check_repeats, timing, (n, list.pairs().len()))?;
     }
     Ok(())
 }
 
+/// One JSON line; `n` is the number of beads.
 fn print_line(
     name: &str,
     phi: f64,
     repeats: usize,
     (cpu, wall_min): (f64, f64),
-    pairs: usize,
+    (n, pairs): (usize, usize),
 ) -> anyhow::Result<()> {
+    let peak_mib = crate::peak_memory::peak_bytes()? as f64 / (1u64 << 20) as f64;
     crate::stdout::line(format_args!(
-        "{{\"n\":{N},\"name\":\"{name}\",\"pairs\":{pairs},\"phi\":{phi},\"repeats\":{repeats},\"seed\":{SEED},\"skin\":{SKIN},\"us\":{cpu:.2},\"wall_us_min\":{wall_min:.2}}}"
+        "{{\"n\":{n},\"name\":\"{name}\",\"ns_per_bead\":{:.2},\"pairs\":{pairs},\"peak_rss_mib\":{peak_mib:.1},\"phi\":{phi},\"repeats\":{repeats},\"seed\":{SEED},\"skin\":{SKIN},\"us\":{cpu:.2},\"wall_us_min\":{wall_min:.2}}}",
+        cpu * 1e3 / n as f64,
     ))
 }
 

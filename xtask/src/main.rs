@@ -6,8 +6,10 @@ mod bench_ed;
 mod bench_md;
 mod bench_neighbors;
 mod bench_rigidity;
+mod bench_size;
 mod cpu_time;
 mod figures;
+mod peak_memory;
 mod reproduce;
 mod slurm;
 mod stdout;
@@ -36,6 +38,10 @@ enum Task {
     Bench {
         /// Which benchmark to run.
         target: String,
+        /// Beads of the workload (ed, neighbors, rigidity; default 4000).
+        /// The ed and rigidity workloads are FCC crystals: n = 4k³.
+        #[arg(long)]
+        n: Option<usize>,
     },
 }
 
@@ -45,12 +51,13 @@ fn main() -> anyhow::Result<()> {
         Task::Reproduce(args) => reproduce::select::run(args),
         Task::ReproduceTableIii(args) => table_iii::run(args),
         Task::FiguresFromDumps(args) => figures::run_from_dumps(args),
-        Task::Bench { target } => match target.as_str() {
+        Task::Bench { target, n } => match target.as_str() {
             // One arm per benchmark module: `"md" => bench_md::run(),`
-            "ed" => bench_ed::run(),
+            "ed" => bench_ed::run(n.unwrap_or(bench_size::DEFAULT_N)),
+            "md" if n.is_some() => anyhow::bail!("bench md does not take --n (yet)"),
             "md" => bench_md::run(),
-            "neighbors" => bench_neighbors::run(),
-            "rigidity" => bench_rigidity::run(),
+            "neighbors" => bench_neighbors::run(n.unwrap_or(bench_size::DEFAULT_N)),
+            "rigidity" => bench_rigidity::run(n.unwrap_or(bench_size::DEFAULT_N)),
             other => anyhow::bail!("unknown benchmark `{other}`"),
         },
     }

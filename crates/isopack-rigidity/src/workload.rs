@@ -6,7 +6,7 @@
 
 use glam::DVec3;
 use isopack_contact::HertzMindlin;
-use isopack_core::{fcc, Beads, ContactRecord, Material, Packing};
+use isopack_core::{fcc, Beads, Cell, ContactRecord, Material, Packing};
 
 use crate::RigidityError;
 
@@ -45,14 +45,7 @@ pub fn diluted_fcc(spec: &DilutedFcc, material: Material) -> Result<Packing, Rig
         })
         .collect();
     let n = s.len();
-    let mut pairs = Vec::new();
-    for i in 0..n {
-        for j in i + 1..n {
-            if cell.separation(s[i], s[j]).length() < 1.0 {
-                pairs.push((i, j));
-            }
-        }
-    }
+    let pairs = touching_pairs(&cell, &s);
     let mut count = vec![0usize; n];
     for &(i, j) in &pairs {
         count[i] += 1;
@@ -100,6 +93,77 @@ pub fn diluted_fcc(spec: &DilutedFcc, material: Material) -> Result<Packing, Rig
     })
 }
 
+/// Every pair `(i, j)`, i < j, closer than a = 1, in lexicographic order
+/// (the order the seeded dilution shuffles). A grid of bins at least 1 a
+/// wide makes this O(n) for the large-n benchmarks; cells under 3 bins a
+/// side, where the 27 neighbouring bins would repeat, take every pair.
+fn touching_pairs(cell: &Cell, s: &[DVec3]) -> Vec<(usize, usize)> {
+    let lengths = cell.lengths();
+    let bins = [lengths.x, lengths.y, lengths.z].map(|l| l.floor() as usize);
+    if bins.iter().any(|&m| m < 3) {
+        return all_touching_pairs(cell, s);
+    }
+    let bin_of = |si: DVec3| {
+        let axis = |f: f64, m: usize| ((f * m as f64) as usize).min(m - 1);
+        [
+            axis(si.x, bins[0]),
+            axis(si.y, bins[1]),
+            axis(si.z, bins[2]),
+        ]
+    };
+    let flat = |[x, y, z]: [usize; 3]| (x * bins[1] + y) * bins[2] + z;
+    // Beads by bin, counting-sorted (CSR): start[b]..start[b + 1].
+    let mut start = vec![0usize; bins.iter().product::<usize>() + 1];
+    for &si in s {
+        start[flat(bin_of(si)) + 1] += 1;
+    }
+    for b in 1..start.len() {
+        start[b] += start[b - 1];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0usize; s.len()];
+    for (i, &si) in s.iter().enumerate() {
+        let b = flat(bin_of(si));
+        members[fill[b]] = i;
+        fill[b] += 1;
+    }
+    let mut pairs = Vec::new();
+    let mut partners = Vec::new();
+    for (i, &si) in s.iter().enumerate() {
+        let home = bin_of(si);
+        partners.clear();
+        for offset in 0..27 {
+            let shift = [offset / 9, offset / 3 % 3, offset % 3];
+            let b = flat(std::array::from_fn(|a| {
+                (home[a] + bins[a] + shift[a] - 1) % bins[a]
+            }));
+            partners.extend(
+                members[start[b]..start[b + 1]]
+                    .iter()
+                    .copied()
+                    .filter(|&j| j > i && cell.separation(si, s[j]).length() < 1.0),
+            );
+        }
+        partners.sort_unstable();
+        pairs.extend(partners.iter().map(|&j| (i, j)));
+    }
+    pairs
+}
+
+/// Every pair closer than a = 1 by the O(n²) double loop.
+fn all_touching_pairs(cell: &Cell, s: &[DVec3]) -> Vec<(usize, usize)> {
+    let n = s.len();
+    let mut pairs = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            if cell.separation(s[i], s[j]).length() < 1.0 {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs
+}
+
 /// SplitMix64: a tiny seeded generator, enough for a benchmark workload.
 struct SplitMix(u64);
 
@@ -115,5 +179,42 @@ impl SplitMix {
     /// Uniform in [−1, 1).
     fn symmetric(&mut self) -> f64 {
         (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The binned search finds exactly the double loop's pairs, in its
+    /// order, on jittered crystals of 4–7 bins a side (at Φ = 0.8 the 12
+    /// nearest neighbours sit at 0.975 a, second ones at 1.38 a, so a
+    /// jitter of ±0.005 a per axis leaves exactly 6n pairs) and on a gas.
+    #[test]
+    fn binned_pairs_equal_the_double_loop() {
+        for k in [3, 4, 5] {
+            let (cell, s) = fcc(k, 1.0, 0.8).unwrap();
+            let mut rng = SplitMix(k as u64);
+            let s: Vec<DVec3> = s
+                .into_iter()
+                .map(|si| {
+                    cell.to_frac(
+                        cell.to_real(si)
+                            + 0.005 * DVec3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
+                    )
+                })
+                .collect();
+            let binned = touching_pairs(&cell, &s);
+            assert_eq!(binned.len(), 6 * s.len(), "k = {k}");
+            assert_eq!(binned, all_touching_pairs(&cell, &s), "k = {k}");
+        }
+        let cell = Cell::cubic(4.0).unwrap();
+        let mut rng = SplitMix(9);
+        let gas: Vec<DVec3> = (0..300)
+            .map(|_| {
+                Cell::wrap(0.5 * DVec3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()))
+            })
+            .collect();
+        assert_eq!(touching_pairs(&cell, &gas), all_touching_pairs(&cell, &gas));
     }
 }
