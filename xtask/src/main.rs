@@ -42,6 +42,10 @@ enum Task {
         /// The ed and rigidity workloads are FCC crystals: n = 4k³.
         #[arg(long)]
         n: Option<usize>,
+        /// rigidity only: time the backbone of this finished packing
+        /// (`X-k.dump`, beside `X-k.contacts.dump`) instead.
+        #[arg(long, conflicts_with = "n")]
+        dump: Option<std::path::PathBuf>,
     },
 }
 
@@ -51,7 +55,15 @@ fn main() -> anyhow::Result<()> {
         Task::Reproduce(args) => reproduce::select::run(args),
         Task::ReproduceTableIii(args) => table_iii::run(args),
         Task::FiguresFromDumps(args) => figures::run_from_dumps(args),
-        Task::Bench { target, n } => match target.as_str() {
+        Task::Bench {
+            target,
+            dump: Some(path),
+            ..
+        } => match target.as_str() {
+            "rigidity" => bench_rigidity::run_dump(&path),
+            other => anyhow::bail!("--dump applies to bench rigidity only, not `{other}`"),
+        },
+        Task::Bench { target, n, .. } => match target.as_str() {
             // One arm per benchmark module: `"md" => bench_md::run(),`
             "ed" => bench_ed::run(n.unwrap_or(bench_size::DEFAULT_N)),
             "md" if n.is_some() => anyhow::bail!("bench md does not take --n (yet)"),

@@ -46,18 +46,7 @@ struct Loaded {
 /// no figure uses it).
 fn load(dir: &Path, state: State, index: usize) -> anyhow::Result<Loaded> {
     let beads = dir.join(format!("{}-{index}.dump", state.file_stem()));
-    let material = read_units_sidecar(&beads)?
-        .with_context(|| format!("no units sidecar beside {}", beads.display()))?;
-    let contacts = contacts_path_beside(&beads);
-    let columns = ContactColumns::default();
-    let input = DumpInput {
-        beads: &beads,
-        contacts: Some(&contacts),
-        columns: &columns,
-        material,
-        pressure: 1.0,
-    };
-    let packing = read_lammps_packing(&input)?;
+    let packing = read_dump(&beads)?;
     let params = AnalysisParams {
         threshold: None,
         rigidity: None,
@@ -70,6 +59,24 @@ fn load(dir: &Path, state: State, index: usize) -> anyhow::Result<Loaded> {
         packing,
         analysis,
     })
+}
+
+/// The packing of bead dump `beads` (`X-k.dump`), with its contact dump
+/// `X-k.contacts.dump` and the material of its units sidecar, in isopack's
+/// reduced units (as `reproduce-table-iv` writes them).
+pub(crate) fn read_dump(beads: &Path) -> anyhow::Result<Packing> {
+    let material = read_units_sidecar(beads)?
+        .with_context(|| format!("no units sidecar beside {}", beads.display()))?;
+    let contacts = contacts_path_beside(beads);
+    let columns = ContactColumns::default();
+    let input = DumpInput {
+        beads,
+        contacts: Some(&contacts),
+        columns: &columns,
+        material,
+        pressure: 1.0,
+    };
+    Ok(read_lammps_packing(&input)?)
 }
 
 /// Loads what the figures need (samples of other bead counts than the

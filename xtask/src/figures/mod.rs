@@ -27,6 +27,7 @@ use isopack_analysis::Analysis;
 use isopack_core::Packing;
 use isopack_prep::State;
 
+pub(crate) use dev::read_dump;
 pub use dev::{run_from_dumps, FiguresFromDumpsArgs};
 
 /// One analysed sample, as the reproduction pipeline hands it over.
