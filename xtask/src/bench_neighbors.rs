@@ -2,7 +2,9 @@
 //! and of the validity check, n = 4000 (or N) uniformly random beads (seeded
 //! SplitMix64) in a cube at Φ = 0.45 and Φ = 0.64, cutoff 1, skin 0.1, one
 //! thread (and the build once more with the parallel search on rayon's
-//! global pool).
+//! global pool, and once on the same beads renumbered in spatial order, as
+//! the MD engine numbers them: at large n the random numbering's cache
+//! misses dominate).
 //!
 //! `us` is the mean on-CPU time of the calling thread per operation over
 //! many repetitions (`/proc/thread-self/schedstat`, Linux), so time the
@@ -47,6 +49,15 @@ pub fn run(n: usize) -> anyhow::Result<()> {
             let timing = time_us(build_repeats, || list.build(&cell, &s).context("build"))?;
             print_line(name, phi, build_repeats, timing, (n, list.pairs().len()))?;
         }
+        // The same beads numbered in spatial order, as the MD engine's are.
+        let sorted = spatially_ordered(&cell, &s);
+        list.set_parallel(false);
+        let timing = time_us(build_repeats, || {
+            list.build(&cell, &sorted).context("build")
+        })?;
+        let name = "neighbors.build_spatial_order";
+        print_line(name, phi, build_repeats, timing, (n, list.pairs().len()))?;
+        list.build(&cell, &s)?;
         let moved: Vec<DVec3> = s.iter().map(|&si| si + DVec3::splat(1e-4)).collect();
         let timing = time_us(check_repeats, || {
             std::hint::black_box(list.is_valid(&cell, &moved));
@@ -77,6 +88,19 @@ fn print_line(
 fn time_us(repeats: usize, op: impl FnMut() -> anyhow::Result<()>) -> anyhow::Result<(f64, f64)> {
     let (cpu, wall) = crate::cpu_time::time_repeated(repeats, op)?;
     Ok((cpu * 1e6, wall * 1e6))
+}
+
+/// `s` renumbered bin by bin (bins of 1 a + skin, z fastest), so beads
+/// near in space are near in memory.
+fn spatially_ordered(cell: &Cell, s: &[DVec3]) -> Vec<DVec3> {
+    let bins = (cell.lengths() / (1.0 + SKIN)).floor().max(DVec3::ONE);
+    let key = |si: &DVec3| {
+        let b = (*si * bins).floor().min(bins - 1.0);
+        (b.x * bins.y + b.y) * bins.z + b.z
+    };
+    let mut sorted = s.to_vec();
+    sorted.sort_by(|a, b| key(a).total_cmp(&key(b)));
+    sorted
 }
 
 /// `n` positions uniform in the unit cube from SplitMix64 (Steele et al.
