@@ -30,6 +30,7 @@ use isopack_core::{Beads, Packing};
 use isopack_prep::State;
 use isopack_structure::{settle_rattlers, SettleParams};
 
+pub(crate) use dev::read_dump;
 pub use dev::{run_from_dumps, FiguresFromDumpsArgs};
 
 /// One analysed sample, as the reproduction pipeline hands it over.
