@@ -1,59 +1,125 @@
 //! `cargo xtask bench md`: time per particle-step of the stress-controlled
-//! MD engine on a dense frictional packing, n = 4000 (κ = 39000, µ = 0.3,
-//! ζ = 0.98, P = 1), on 1 and 2 threads.
+//! MD engine on a dense frictional packing (κ = 39000, µ = 0.3, ζ = 0.98,
+//! P = 1), by default n = 4000 on 1 and 2 threads.
 //!
-//! The packing is `isopack_md::dense_frictional_workload` (a random loose
-//! start compressed without friction for 20 τ, Φ ≈ 0.63), built once; the
-//! timed runs use µ = 0.3. Each timing runs
-//! `STEPS` steps after `WARMUP` steps, `REPEATS` times; the fastest wall
-//! time is reported as `ns_per_particle_step`, with the CPU time of all the
-//! process's threads over the same run (from `/proc/self/task/*/schedstat`,
-//! Linux) beside it, since the machine is shared.
+//! The packing is `isopack_md::dense_frictional_workload_at` (a random
+//! loose start compressed without friction for 20 τ, Φ ≈ 0.63; above 8000
+//! beads that packing tiled k × k × k), built once; the timed runs use
+//! µ = 0.3. For each thread count, in turn, `--steps` steps after `WARMUP`
+//! steps, `--repeats` times; the fastest wall time is reported as
+//! `ns_per_particle_step`, with the CPU time of all the process's threads
+//! over the same run (from `/proc/self/task/*/schedstat`, Linux) beside
+//! it, since the machine is shared. The thread counts are run in rounds
+//! (1, 2, 1, 2, …), so that a load change on the machine hits both; the
+//! last line gives the speedup of the last count over the first, from the
+//! fastest walls.
 
 use std::time::Instant;
 
 use anyhow::Context;
-use isopack_md::{dense_frictional_workload, Md, MdParams};
+use isopack_md::{dense_frictional_workload_at, Md, MdParams};
 
-const N: usize = 4000;
 const SEED: u64 = 1;
 const WARMUP: usize = 200;
-const STEPS: usize = 2000;
-const REPEATS: usize = 3;
+
+/// The options of `cargo xtask bench md`.
+#[derive(clap::Args, Debug)]
+pub struct BenchMdArgs {
+    /// Beads (above 8000: k³ copies of at most 8000 beads).
+    #[arg(long, default_value_t = 4000)]
+    n: usize,
+    /// Thread counts to time, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    threads: Vec<usize>,
+    /// Timed steps per repetition.
+    #[arg(long, default_value_t = 2000)]
+    steps: usize,
+    /// Repetitions per thread count (the fastest is reported).
+    #[arg(long, default_value_t = 3)]
+    repeats: usize,
+}
+
+/// One engine being timed, and the fastest of its repetitions so far.
+struct Timed {
+    threads: usize,
+    md: Md,
+    /// Fastest wall and the on-CPU time of that repetition, in s.
+    best: Option<(f64, f64)>,
+    /// List builds before the timed steps.
+    builds: u64,
+}
 
 /// Runs the benchmark and prints one JSON object per line.
-pub fn run() -> anyhow::Result<()> {
-    let packing = dense_frictional_workload(N, SEED)?;
+pub fn run(args: &BenchMdArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.steps > 0 && args.repeats > 0,
+        "--steps and --repeats must be > 0"
+    );
+    let n = args.n;
+    let start = Instant::now();
+    let packing = dense_frictional_workload_at(n, SEED)?;
+    let setup = start.elapsed().as_secs_f64();
     let material = packing.material;
     let phi = packing.solid_fraction();
-    let z = 2.0 * packing.contacts.len() as f64 / N as f64;
-    for threads in [1, 2] {
+    let z = 2.0 * packing.contacts.len() as f64 / n as f64;
+    let mut timed = Vec::new();
+    for &threads in &args.threads {
         let mut params = MdParams::new(material);
         params.threads = threads;
         let mut md = Md::new(packing.clone(), params)?;
         for _ in 0..WARMUP {
             md.step()?;
         }
-        let mut best: Option<(f64, f64)> = None;
-        for _ in 0..REPEATS {
+        let builds = md.list_builds();
+        timed.push(Timed {
+            threads,
+            md,
+            best: None,
+            builds,
+        });
+    }
+    drop(packing);
+    // For a profiler to attach to the timed part only.
+    eprintln!(
+        "bench md: workload ready after {setup:.1} s, timing (pid {})",
+        std::process::id()
+    );
+    for _ in 0..args.repeats {
+        for t in &mut timed {
             let (cpu0, wall0) = (crate::cpu_time::process_seconds()?, Instant::now());
-            for _ in 0..STEPS {
-                md.step()?;
+            for _ in 0..args.steps {
+                t.md.step()?;
             }
             let wall = wall0.elapsed().as_secs_f64();
             let cpu = crate::cpu_time::process_seconds()? - cpu0;
-            if best.is_none_or(|(w, _)| wall < w) {
-                best = Some((wall, cpu));
+            if t.best.is_none_or(|(w, _)| wall < w) {
+                t.best = Some((wall, cpu));
             }
         }
-        let (wall, cpu) = best.context("no repetition ran")?;
-        let per = 1e9 / (STEPS * N) as f64;
+    }
+    let per = 1e9 / (args.steps * n) as f64;
+    let mut walls = Vec::new();
+    for t in &timed {
+        let (wall, cpu) = t.best.context("no repetition ran")?;
+        walls.push(wall);
+        let builds = t.md.list_builds() - t.builds;
         crate::stdout::line(format_args!(
-            "{{\"contacts_per_bead\":{z:.3},\"cpu_ns_per_particle_step\":{:.1},\"dt\":{:.4e},\"heap_bytes_per_bead\":{:.0},\"n\":{N},\"name\":\"md.step\",\"ns_per_particle_step\":{:.1},\"phi\":{phi:.4},\"seed\":{SEED},\"steps\":{STEPS},\"threads\":{threads}}}",
+            "{{\"contacts_per_bead\":{z:.3},\"cpu_ns_per_particle_step\":{:.1},\"dt\":{:.4e},\"heap_bytes_per_bead\":{:.0},\"n\":{n},\"name\":\"md.step\",\"ns_per_particle_step\":{:.1},\"phi\":{phi:.4},\"repeats\":{},\"seed\":{SEED},\"setup_s\":{setup:.1},\"steps\":{},\"timed_list_builds\":{builds},\"threads\":{}}}",
             cpu * per,
-            md.dt(),
-            md.heap_bytes() as f64 / N as f64,
+            t.md.dt(),
+            t.md.heap_bytes() as f64 / n as f64,
             wall * per,
+            args.repeats,
+            args.steps,
+            t.threads,
+        ))?;
+    }
+    if let (Some(first), Some(last), true) = (walls.first(), walls.last(), walls.len() > 1) {
+        crate::stdout::line(format_args!(
+            "{{\"n\":{n},\"name\":\"md.speedup\",\"speedup\":{:.3},\"threads\":[{},{}]}}",
+            first / last,
+            args.threads[0],
+            args.threads[args.threads.len() - 1],
         ))?;
     }
     Ok(())

@@ -36,6 +36,9 @@ enum Task {
     Bench {
         /// Which benchmark to run.
         target: String,
+        /// Options of `bench md`.
+        #[command(flatten)]
+        md: bench_md::BenchMdArgs,
     },
 }
 
@@ -45,10 +48,10 @@ fn main() -> anyhow::Result<()> {
         Task::Reproduce(args) => reproduce::select::run(args),
         Task::ReproduceTableIii(args) => table_iii::run(args),
         Task::FiguresFromDumps(args) => figures::run_from_dumps(args),
-        Task::Bench { target } => match target.as_str() {
+        Task::Bench { target, md } => match target.as_str() {
             // One arm per benchmark module: `"md" => bench_md::run(),`
             "ed" => bench_ed::run(),
-            "md" => bench_md::run(),
+            "md" => bench_md::run(&md),
             "neighbors" => bench_neighbors::run(),
             "rigidity" => bench_rigidity::run(),
             other => anyhow::bail!("unknown benchmark `{other}`"),

@@ -112,4 +112,7 @@ pub use params::{
     STIFF_CONTACT_FORCE_RATIO,
 };
 #[cfg(feature = "workloads")]
-pub use workload::{compressed_random_packing, dense_frictional_workload, random_loose_packing};
+pub use workload::{
+    compressed_random_packing, dense_frictional_workload, dense_frictional_workload_at,
+    random_loose_packing, tiled_packing,
+};

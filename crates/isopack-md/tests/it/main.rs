@@ -16,3 +16,4 @@ mod lattice;
 mod memory;
 mod strain_rate;
 mod stress;
+mod tiling;
