@@ -12,8 +12,12 @@
 //! it, since the machine is shared. The thread counts are run in rounds
 //! (1, 2, 1, 2, …), so that a load change on the machine hits both; the
 //! last line gives the speedup of the last count over the first, from the
-//! fastest walls.
+//! fastest walls, and the same ratio of the on-CPU time of the busiest
+//! thread: on a loaded machine the walls measure the scheduler, while the
+//! busiest thread bounds the wall a quiet machine would give (if the work
+//! is balanced and no thread waits long for another).
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -43,10 +47,23 @@ pub struct BenchMdArgs {
 struct Timed {
     threads: usize,
     md: Md,
-    /// Fastest wall and the on-CPU time of that repetition, in s.
-    best: Option<(f64, f64)>,
+    /// Fastest wall, the on-CPU time of that repetition and that of its
+    /// busiest thread, in s.
+    best: Option<(f64, f64, f64)>,
     /// List builds before the timed steps.
     builds: u64,
+}
+
+/// On-CPU time of all threads since `start` (per-thread times), and that
+/// of the busiest thread, in s.
+fn on_cpu_since(start: &BTreeMap<String, f64>) -> anyhow::Result<(f64, f64)> {
+    let now = crate::cpu_time::per_thread_seconds()?;
+    let spent = now
+        .iter()
+        .map(|(id, t)| t - start.get(id).copied().unwrap_or(0.0));
+    Ok(spent.fold((0.0, 0.0), |(total, most), t| {
+        (total + t, f64::max(most, t))
+    }))
 }
 
 /// Runs the benchmark and prints one JSON object per line.
@@ -86,25 +103,26 @@ pub fn run(args: &BenchMdArgs) -> anyhow::Result<()> {
     );
     for _ in 0..args.repeats {
         for t in &mut timed {
-            let (cpu0, wall0) = (crate::cpu_time::process_seconds()?, Instant::now());
+            let (cpu0, wall0) = (crate::cpu_time::per_thread_seconds()?, Instant::now());
             for _ in 0..args.steps {
                 t.md.step()?;
             }
             let wall = wall0.elapsed().as_secs_f64();
-            let cpu = crate::cpu_time::process_seconds()? - cpu0;
-            if t.best.is_none_or(|(w, _)| wall < w) {
-                t.best = Some((wall, cpu));
+            let cpu = on_cpu_since(&cpu0)?;
+            if t.best.is_none_or(|(w, ..)| wall < w) {
+                t.best = Some((wall, cpu.0, cpu.1));
             }
         }
     }
     let per = 1e9 / (args.steps * n) as f64;
     let mut walls = Vec::new();
     for t in &timed {
-        let (wall, cpu) = t.best.context("no repetition ran")?;
-        walls.push(wall);
+        let (wall, cpu, busiest) = t.best.context("no repetition ran")?;
+        walls.push((wall, busiest));
         let builds = t.md.list_builds() - t.builds;
         crate::stdout::line(format_args!(
-            "{{\"contacts_per_bead\":{z:.3},\"cpu_ns_per_particle_step\":{:.1},\"dt\":{:.4e},\"heap_bytes_per_bead\":{:.0},\"n\":{n},\"name\":\"md.step\",\"ns_per_particle_step\":{:.1},\"phi\":{phi:.4},\"repeats\":{},\"seed\":{SEED},\"setup_s\":{setup:.1},\"steps\":{},\"timed_list_builds\":{builds},\"threads\":{}}}",
+            "{{\"busiest_thread_cpu_ns_per_particle_step\":{:.1},\"contacts_per_bead\":{z:.3},\"cpu_ns_per_particle_step\":{:.1},\"dt\":{:.4e},\"heap_bytes_per_bead\":{:.0},\"n\":{n},\"name\":\"md.step\",\"ns_per_particle_step\":{:.1},\"phi\":{phi:.4},\"repeats\":{},\"seed\":{SEED},\"setup_s\":{setup:.1},\"steps\":{},\"timed_list_builds\":{builds},\"threads\":{}}}",
+            busiest * per,
             cpu * per,
             t.md.dt(),
             t.md.heap_bytes() as f64 / n as f64,
@@ -116,8 +134,9 @@ pub fn run(args: &BenchMdArgs) -> anyhow::Result<()> {
     }
     if let (Some(first), Some(last), true) = (walls.first(), walls.last(), walls.len() > 1) {
         crate::stdout::line(format_args!(
-            "{{\"n\":{n},\"name\":\"md.speedup\",\"speedup\":{:.3},\"threads\":[{},{}]}}",
-            first / last,
+            "{{\"busiest_thread_speedup\":{:.3},\"n\":{n},\"name\":\"md.speedup\",\"speedup\":{:.3},\"threads\":[{},{}]}}",
+            first.1 / last.1,
+            first.0 / last.0,
             args.threads[0],
             args.threads[args.threads.len() - 1],
         ))?;

@@ -8,18 +8,20 @@ pub fn thread_seconds() -> anyhow::Result<f64> {
     Ok(schedstat_ns("/proc/thread-self/schedstat")? as f64 * 1e-9)
 }
 
-/// On-CPU time of every thread of this process, in seconds.
-pub fn process_seconds() -> anyhow::Result<f64> {
-    let mut ns = 0u64;
+/// On-CPU time of each thread of this process, by thread id, in seconds.
+pub fn per_thread_seconds() -> anyhow::Result<std::collections::BTreeMap<String, f64>> {
+    let mut times = std::collections::BTreeMap::new();
     let tasks =
         std::fs::read_dir("/proc/self/task").context("reading /proc/self/task (Linux only)")?;
     for task in tasks {
+        let task = task?;
         // A thread may end between the listing and the read.
-        if let Ok(t) = schedstat_ns(task?.path().join("schedstat")) {
-            ns += t;
+        if let Ok(t) = schedstat_ns(task.path().join("schedstat")) {
+            let id = task.file_name().to_string_lossy().into_owned();
+            times.insert(id, t as f64 * 1e-9);
         }
     }
-    Ok(ns as f64 * 1e-9)
+    Ok(times)
 }
 
 /// First field of a schedstat file: nanoseconds spent on a CPU.

@@ -198,9 +198,10 @@ impl VerletList {
         );
     }
 
-    /// Runs the pair search of later builds in parallel on the current rayon
-    /// pool (`true`) or on the calling thread (`false`, the default). The
-    /// list is the same either way, bit for bit.
+    /// Runs the pair search of later builds, and the validity check, in
+    /// parallel on the current rayon pool (`true`) or on the calling thread
+    /// (`false`, the default). The list and the validity answers are the
+    /// same either way, bit for bit.
     pub fn set_parallel(&mut self, parallel: bool) {
         self.parallel = parallel;
     }
@@ -234,7 +235,11 @@ impl VerletList {
             return f64::NEG_INFINITY;
         }
         let lengths = cell.lengths();
-        let (largest, second) = two_largest_displacements(self.simd, lengths, s, &self.reference);
+        let (largest, second) = if self.parallel {
+            two_largest_in_parallel(self.simd, lengths, s, &self.reference)
+        } else {
+            two_largest_displacements(self.simd, lengths, s, &self.reference)
+        };
         let stretch = (lengths / self.reference_lengths).min_element();
         let allowance = ROUNDING_ALLOWANCE * (self.range() + lengths.max_element());
         let margin = stretch * self.range() - self.cutoff - allowance - (largest + second);
@@ -313,6 +318,35 @@ fn two_largest_displacements(
         return unsafe { two_largest_avx512(token, lengths, s, reference) };
     }
     two_largest(lengths, s, reference)
+}
+
+/// [`two_largest_displacements`] over one run of beads per thread of the
+/// current rayon pool, merged: the same two values (a maximum does not
+/// depend on the order it is taken in).
+fn two_largest_in_parallel(
+    simd: Simd,
+    lengths: DVec3,
+    s: &[DVec3],
+    reference: &[DVec3],
+) -> (f64, f64) {
+    let n = s.len().min(reference.len());
+    let len = n
+        .div_ceil(rayon::current_num_threads())
+        .next_multiple_of(GROUP)
+        .max(GROUP);
+    (s[..n].par_chunks(len))
+        .zip(reference[..n].par_chunks(len))
+        .map(|(s, reference)| two_largest_displacements(simd, lengths, s, reference))
+        .reduce(|| (0.0, 0.0), merge_top_two)
+}
+
+/// The two largest of two pairs (largest first in each), NaN if either
+/// holds a NaN.
+fn merge_top_two(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    if a.0.is_nan() || b.0.is_nan() {
+        return (f64::NAN, f64::NAN);
+    }
+    (a.0.max(b.0), a.0.min(b.0).max(a.1.max(b.1)))
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -425,12 +459,17 @@ mod tests {
     }
 
     /// Against a sort, for lengths around a multiple of the group (the
-    /// remainder path), with ties; every level this CPU has agrees; a NaN
-    /// makes each NaN.
+    /// remainder path), with ties; every level this CPU has agrees, on one
+    /// thread and on a pool of three (runs of beads merged); a NaN makes
+    /// each NaN.
     #[test]
     fn two_largest_displacements_match_a_sort() {
         let lengths = DVec3::new(3.0, 4.0, 5.0);
-        for n in [1, 2, 7, 8, 9, 23, 64] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .expect("pool");
+        for n in [1, 2, 7, 8, 9, 23, 64, 100] {
             let reference: Vec<DVec3> = (0..n).map(|b| DVec3::splat(b as f64 * 0.01)).collect();
             let s: Vec<DVec3> = (reference.iter().enumerate())
                 .map(|(b, r)| *r + DVec3::new(((b * 7) % 5) as f64, 0.5, -((b % 3) as f64)) * 1e-3)
@@ -444,13 +483,19 @@ mod tests {
             for simd in levels() {
                 let found = two_largest_displacements(simd, lengths, &s, &reference);
                 assert_eq!(found, expected, "{simd}");
+                let parallel =
+                    pool.install(|| two_largest_in_parallel(simd, lengths, &s, &reference));
+                assert_eq!(parallel, expected, "{simd}, parallel, n = {n}");
             }
         }
-        let mut s = vec![DVec3::ZERO; 11];
-        s[9].y = f64::NAN;
+        let mut s = vec![DVec3::ZERO; 41];
+        s[39].y = f64::NAN;
         for simd in levels() {
-            let (a, b) = two_largest_displacements(simd, lengths, &s, &[DVec3::ZERO; 11]);
+            let (a, b) = two_largest_displacements(simd, lengths, &s, &[DVec3::ZERO; 41]);
             assert!(a.is_nan() && b.is_nan());
+            let (a, b) =
+                pool.install(|| two_largest_in_parallel(simd, lengths, &s, &[DVec3::ZERO; 41]));
+            assert!(a.is_nan() && b.is_nan(), "parallel");
         }
     }
 }

@@ -52,19 +52,6 @@ impl Accumulator {
         (self.force.capacity() + self.torque.capacity()) * size_of::<DVec3>()
     }
 
-    /// Adds the forces, torques and virial of `other`; keeps the deeper
-    /// deflection.
-    pub fn add(&mut self, other: &Accumulator) {
-        for (f, g) in self.force.iter_mut().zip(&other.force) {
-            *f += *g;
-        }
-        for (t, u) in self.torque.iter_mut().zip(&other.torque) {
-            *t += *u;
-        }
-        self.virial += other.virial;
-        self.deepest = self.deepest.max(other.deepest);
-    }
-
     fn reset(&mut self, n: usize) {
         self.force.clear();
         self.force.resize(n, DVec3::ZERO);
@@ -78,6 +65,7 @@ impl Accumulator {
 /// Evaluates all contacts into `acc` (one per chunk of the store, at least
 /// one), the chunks run on the current rayon pool, at the level `simd`.
 /// Chunk outputs are kept apart so the result does not depend on scheduling.
+/// Each chunk clears its own accumulator, on its own thread.
 pub(crate) fn evaluate_contacts(
     simd: Simd,
     law: &HertzMindlin,
@@ -87,11 +75,11 @@ pub(crate) fn evaluate_contacts(
 ) {
     let n = view.s.len();
     let frictional = law.friction().is_frictional();
-    acc.iter_mut().for_each(|a| a.reset(n));
-    if n == 0 {
-        return;
-    }
     let run = |contacts: &mut Contacts, acc: &mut Accumulator| {
+        acc.reset(n);
+        if n == 0 {
+            return;
+        }
         if frictional {
             accumulate::<true>(simd, law, view, contacts, acc);
         } else {
@@ -104,6 +92,41 @@ pub(crate) fn evaluate_contacts(
         (store.chunks.par_iter_mut(), acc.par_iter_mut())
             .into_par_iter()
             .for_each(|(contacts, acc)| run(contacts, acc));
+    }
+}
+
+/// Adds the forces, torques and virials of the other accumulators into the
+/// first, in accumulator order (bead by bead the additions of summing them
+/// one after the other), and keeps the deepest deflection. The beads are
+/// cut into one run per accumulator, on the current rayon pool.
+pub(crate) fn reduce_chunks(acc: &mut [Accumulator]) {
+    let Some((total, rest)) = acc.split_first_mut() else {
+        return;
+    };
+    if rest.is_empty() {
+        return;
+    }
+    let rest = &*rest;
+    let len = total.force.len().div_ceil(rest.len() + 1).max(1);
+    (total.force.par_chunks_mut(len))
+        .zip(total.torque.par_chunks_mut(len))
+        .enumerate()
+        .for_each(|(k, (force, torque))| {
+            for other in rest {
+                add_from(force, &other.force[k * len..]);
+                add_from(torque, &other.torque[k * len..]);
+            }
+        });
+    for other in rest {
+        total.virial += other.virial;
+        total.deepest = total.deepest.max(other.deepest);
+    }
+}
+
+/// `total[b] += other[b]` for every b of `total`.
+fn add_from(total: &mut [DVec3], other: &[DVec3]) {
+    for (t, o) in total.iter_mut().zip(other) {
+        *t += *o;
     }
 }
 

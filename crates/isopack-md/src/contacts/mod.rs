@@ -22,7 +22,7 @@ use isopack_simd::Simd;
 use rayon::ThreadPool;
 
 pub(crate) use forces::BeadView;
-use forces::{evaluate_contacts, Accumulator};
+use forces::{evaluate_contacts, reduce_chunks, Accumulator};
 pub(crate) use slots::Contact;
 use slots::ContactStore;
 
@@ -72,8 +72,8 @@ impl ContactLoop {
     }
 
     /// Evaluates every contact at the level `simd`, on `pool` when given,
-    /// and reduces the chunks (in chunk order) into the bead forces and
-    /// torques.
+    /// and reduces the chunks (in chunk order, over runs of beads on the
+    /// pool) into the bead forces and torques.
     pub fn evaluate(
         &mut self,
         simd: Simd,
@@ -82,18 +82,17 @@ impl ContactLoop {
         pool: Option<&ThreadPool>,
     ) -> Totals {
         let (store, acc) = (&mut self.store, &mut self.acc);
+        let mut evaluate = || {
+            evaluate_contacts(simd, law, view, store, acc);
+            reduce_chunks(acc);
+        };
         match pool {
-            None => evaluate_contacts(simd, law, view, store, acc),
-            Some(pool) => pool.install(|| evaluate_contacts(simd, law, view, store, acc)),
-        }
-        let (first, rest) = self.acc.split_at_mut(1);
-        let total = &mut first[0];
-        for other in rest.iter() {
-            total.add(other);
+            None => evaluate(),
+            Some(pool) => pool.install(evaluate),
         }
         Totals {
-            virial: total.virial,
-            deepest: total.deepest,
+            virial: self.acc[0].virial,
+            deepest: self.acc[0].deepest,
         }
     }
 

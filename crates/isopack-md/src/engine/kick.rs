@@ -13,7 +13,7 @@ use isopack_simd::Avx512;
 use isopack_simd::Simd;
 
 /// Beads per group.
-const GROUP: usize = 8;
+pub(super) const GROUP: usize = 8;
 /// Components per group.
 const SLOTS: usize = 3 * GROUP;
 

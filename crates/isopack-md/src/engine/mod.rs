@@ -2,6 +2,7 @@
 
 mod kick;
 mod observables;
+mod passes;
 mod setup;
 
 use std::sync::Arc;
@@ -18,7 +19,8 @@ use crate::stress::CellDynamics;
 use crate::MdError;
 use isopack_neighbors::VerletList;
 use isopack_simd::Simd;
-use kick::{kick_spins, kick_velocities, VelocityKick};
+use kick::VelocityKick;
+use passes::Passes;
 use setup::{check_external_forces, check_packing, mobility, thread_pool};
 
 /// The bead whose `speed` is largest, a NaN counting as the largest (the
@@ -68,8 +70,13 @@ pub struct Md {
     virial: DVec3,
     step: u64,
     time: f64,
-    /// Pool of the contact loop, when it runs on more than one thread.
+    /// Pool of the step, when it runs on more than one thread: every pass
+    /// of a step (kicks, drift, validity check, list build, contact loop)
+    /// runs on it, the step as one job, so the calling thread hands over
+    /// once per step, not once per pass.
     pool: Option<Arc<ThreadPool>>,
+    /// The per-bead passes, cut into chunks on the pool.
+    passes: Passes,
     /// Instruction level of the contact loop, the kicks and the list.
     simd: Simd,
 }
@@ -111,10 +118,13 @@ impl Md {
         let omega = (beads.omega.iter().zip(&mobility))
             .map(|(w, m)| *w * *m)
             .collect();
+        let mut neighbors = VerletList::new(1.0, params.skin)
+            .map_err(|source| MdError::Neighbors { step: 0, source })?;
+        neighbors.set_parallel(params.threads > 1);
         let mut md = Md {
             law: HertzMindlin::new(&params.material),
-            neighbors: VerletList::new(1.0, params.skin)
-                .map_err(|source| MdError::Neighbors { step: 0, source })?,
+            neighbors,
+            passes: Passes::new(n, params.threads),
             contacts: ContactLoop::new(params.threads),
             pool: thread_pool(params.threads)?,
             simd,
@@ -133,14 +143,31 @@ impl Md {
             time: 0.0,
         };
         md.contacts.stash_records(&contacts);
-        md.relist()?;
-        md.evaluate_forces(0.0)?;
+        md.on_pool(|md| {
+            md.relist()?;
+            md.evaluate_forces(0.0)
+        })?;
         md.cell_accel = md.cell_acceleration(md.volume_stress_kinetic());
         Ok(md)
     }
 
+    /// Runs `f` on the engine's pool (as one job), or here on one thread.
+    /// Inside, rayon's parallel iterators run on that pool.
+    fn on_pool<R: Send>(&mut self, f: impl FnOnce(&mut Md) -> R + Send) -> R {
+        match self.pool.clone() {
+            None => f(self),
+            Some(pool) => pool.install(|| f(self)),
+        }
+    }
+
     /// Advances by one time step (velocity Verlet, see the crate docs).
     pub fn step(&mut self) -> Result<(), MdError> {
+        self.on_pool(Md::advance)
+    }
+
+    /// [`step`](Self::step) on the current thread (on the pool's workers
+    /// when there is a pool).
+    fn advance(&mut self) -> Result<(), MdError> {
         let half = 0.5 * self.dt;
         self.kick_beads(half)?;
         self.kick_cell(half);
@@ -195,9 +222,9 @@ impl Md {
                 self.zero_velocities();
             }
             let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
-            for _ in 0..steps_per_check.min(remaining.max(1)) {
-                self.step()?;
-            }
+            let steps = steps_per_check.min(remaining.max(1));
+            // One hand-over to the pool per check, not per step.
+            self.on_pool(|md| (0..steps).try_for_each(|_| md.advance()))?;
         }
     }
 
@@ -307,14 +334,14 @@ impl Md {
         };
         let (force, torque) = (self.contacts.force(), self.contacts.torque());
         let (kinetic, within) =
-            kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, force);
+            (self.passes).kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, force);
         if !within {
             let b = fastest(&self.sdot, |v| (v * l).length_squared());
             return Err(self.speed_error(b, self.sdot[b] * l));
         }
         if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            if !kick_spins(self.simd, hi, &mut self.omega, &self.mobility, torque) {
+            if !(self.passes).kick_spins(self.simd, hi, &mut self.omega, &self.mobility, torque) {
                 let b = fastest(&self.omega, DVec3::length_squared);
                 return Err(MdError::NonFinite {
                     step: self.step,
@@ -351,9 +378,7 @@ impl Md {
     /// `s += dt ṡ`, `L += dt L̇`.
     fn drift(&mut self) -> Result<(), MdError> {
         let dt = self.dt;
-        for (s, v) in self.s.iter_mut().zip(&self.sdot) {
-            *s += dt * *v;
-        }
+        self.passes.drift(dt, &mut self.s, &self.sdot);
         if self.dynamics.is_some() {
             let lengths = self.cell.lengths() + dt * self.cell_rate;
             let min = 2.0 * (1.0 + self.params.skin);
@@ -382,9 +407,7 @@ impl Md {
     /// Wraps the positions, builds the list and lays the stashed histories
     /// onto it.
     fn relist(&mut self) -> Result<(), MdError> {
-        for s in &mut self.s {
-            *s = Cell::wrap(*s);
-        }
+        self.passes.wrap(&mut self.s);
         self.neighbors
             .build(&self.cell, &self.s)
             .map_err(|source| MdError::Neighbors {

@@ -146,6 +146,7 @@ impl Md {
         vectors * size_of::<DVec3>()
             + self.mobility.capacity() * size_of::<f64>()
             + self.contacts.heap_bytes()
+            + self.passes.heap_bytes()
             + list
     }
 
