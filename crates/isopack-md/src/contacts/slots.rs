@@ -15,6 +15,7 @@ use isopack_contact::{ContactHistory, ForceLanes, HistoryLanes, LANES};
 use isopack_core::ContactRecord;
 
 use isopack_neighbors::NeighborPair;
+use rayon::prelude::*;
 
 /// History of a pair that is not in contact.
 pub(super) const NO_CONTACT: ContactHistory = ContactHistory {
@@ -322,14 +323,15 @@ impl ContactStore {
     /// chunks. Each stashed contact (i, j) is looked up in row i, a few
     /// pairs (the neighbours of one bead within the list's range): time
     /// linear in the number of contacts. Stashed pairs absent from the new
-    /// list are dropped.
+    /// list are dropped. The chunks are laid out and their candidates
+    /// listed in parallel; the stashed histories are laid on one thread.
     pub(super) fn restore(&mut self, pairs: &[NeighborPair], rows: &[u32], chunks: usize) {
         let chunk_len = pairs.len().div_ceil(chunks).max(1);
         self.chunks.resize_with(chunks, Contacts::default);
-        for (c, contacts) in self.chunks.iter_mut().enumerate() {
+        self.each_chunk(|c, contacts| {
             let first = (c * chunk_len).min(pairs.len());
             contacts.relisted(&pairs[first..(first + chunk_len).min(pairs.len())]);
-        }
+        });
         for (i, j, history) in &self.carry {
             let i = *i as usize;
             let Some(&[start, end]) = rows.get(i..i + 2) else {
@@ -341,8 +343,20 @@ impl ContactStore {
                 self.chunks[k / chunk_len].open(k % chunk_len, history);
             }
         }
-        self.chunks.iter_mut().for_each(Contacts::watch_the_rest);
+        self.each_chunk(|_, contacts| contacts.watch_the_rest());
         self.carry.clear();
+    }
+
+    /// `f(c, chunk c)` for every chunk, on the current rayon pool when
+    /// there are several (one per thread of the contact loop).
+    fn each_chunk(&mut self, f: impl Fn(usize, &mut Contacts) + Sync) {
+        match self.chunks.as_mut_slice() {
+            [only] => f(0, only),
+            chunks => chunks
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(c, contacts)| f(c, contacts)),
+        }
     }
 }
 

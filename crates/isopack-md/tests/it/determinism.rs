@@ -5,16 +5,18 @@ use isopack_md::{Md, MdParams};
 
 use crate::common::{compressed, dense_frictional, glass, stir};
 
-fn advance(threads: usize, steps: usize) -> Packing {
+/// `steps` steps on `threads` threads from the dense packing stirred at
+/// speeds up to `v` (a/τ); the packing and the list builds of the run.
+fn advance(threads: usize, steps: usize, v: f64) -> (Packing, u64) {
     let mut start = dense_frictional().clone();
-    stir(&mut start, 0.02, 0.05, 1);
+    stir(&mut start, v, 0.05, 1);
     let mut params = MdParams::new(glass(Friction::Coulomb(0.3), 0.98));
     params.threads = threads;
     let mut md = Md::new(start, params).unwrap();
     for _ in 0..steps {
         md.step().unwrap();
     }
-    md.packing()
+    (md.packing(), md.list_builds())
 }
 
 #[test]
@@ -22,17 +24,26 @@ fn a_run_repeated_gives_the_same_bits() {
     let a = compressed(64, 3, Friction::Coulomb(0.3), 2.0);
     let b = compressed(64, 3, Friction::Coulomb(0.3), 2.0);
     assert_eq!(a, b);
-    assert_eq!(advance(2, 50), advance(2, 50));
+    // 128 beads on 3 threads: per-bead chunks of 48, 48 and 32; stirred
+    // hard enough to rebuild the list (where chaos would amplify any
+    // scheduling-dependent round-off).
+    for threads in [2, 3] {
+        let (run, builds) = advance(threads, 600, 1.0);
+        assert!(builds >= 3, "{builds} list builds: the run rebuilds");
+        assert_eq!(run, advance(threads, 600, 1.0).0, "{threads} threads");
+    }
 }
 
 #[test]
-fn two_threads_agree_with_one_to_round_off() {
-    let (one, two) = (advance(1, 50), advance(2, 50));
-    assert_eq!(one.contacts.len(), two.contacts.len());
-    for (a, b) in one.beads.force.iter().zip(&two.beads.force) {
-        assert!((*a - *b).length() < 1e-9, "{a} vs {b}");
-    }
-    for (a, b) in one.contacts.iter().zip(&two.contacts) {
-        assert!((a.tangential - b.tangential).length() < 1e-9);
+fn more_threads_agree_with_one_to_round_off() {
+    let one = advance(1, 50, 0.02).0;
+    for two in [advance(2, 50, 0.02).0, advance(3, 50, 0.02).0] {
+        assert_eq!(one.contacts.len(), two.contacts.len());
+        for (a, b) in one.beads.force.iter().zip(&two.beads.force) {
+            assert!((*a - *b).length() < 1e-9, "{a} vs {b}");
+        }
+        for (a, b) in one.contacts.iter().zip(&two.contacts) {
+            assert!((a.tangential - b.tangential).length() < 1e-9);
+        }
     }
 }
