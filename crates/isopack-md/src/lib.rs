@@ -55,8 +55,17 @@
 //! the best detected): the AVX-512 level runs the builds above, the AVX2
 //! and portable levels the portable build; every level gives the same bits.
 //!
+//! With `MdParams::threads` > 1 every pass of a step runs on the engine's
+//! rayon pool, the step handed over as one job: kicks, drift and wrap over
+//! fixed runs of beads, the list's validity check and pair search, the
+//! contact loop (one chunk of pairs per thread, each with its own force
+//! accumulator) and the reduction of the chunk forces over runs of beads.
+//! Sums are taken over fixed chunks in chunk order, so a thread count
+//! repeats its own bits; one thread runs the serial code.
+//!
 //! Seeded packings for tests and benchmarks (`random_loose_packing`,
-//! `compressed_random_packing`, `dense_frictional_workload`) are behind
+//! `compressed_random_packing`, `dense_frictional_workload`, and
+//! `dense_frictional_workload_at` / `tiled_packing` for large n) are behind
 //! the `workloads` feature, with the `rand` dependency they need.
 //!
 //! Example: two beads pressed together by opposite external forces F in a

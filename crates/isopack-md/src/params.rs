@@ -140,10 +140,14 @@ pub struct MdParams {
     pub frozen: Vec<bool>,
     /// Constant external forces on chosen beads.
     pub external_forces: Vec<ExternalForce>,
-    /// Threads of the contact loop (the engine owns its rayon pool when > 1).
-    /// Each thread sums the forces of its own share of the pairs, so results
-    /// are bitwise reproducible for a given number of threads, and differ
-    /// at round-off level between thread counts.
+    /// Threads of the step (the engine owns its rayon pool when > 1, and
+    /// runs every pass of a step on it: kicks, drift, list check and build,
+    /// contact loop). Each thread sums the forces of its own share of the
+    /// pairs and the kinetic energy of its own run of beads, at boundaries
+    /// fixed by n and the thread count, so results are bitwise reproducible
+    /// for a given number of threads, and differ at round-off level between
+    /// thread counts. Two threads pay from a few 10⁴ beads on (see
+    /// docs/PERFORMANCE.md); the reproduction runs one sample per core.
     pub threads: usize,
 }
 
