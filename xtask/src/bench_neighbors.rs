@@ -31,6 +31,7 @@ const CHECK_REPEATS: usize = 40_000;
 
 /// Runs the benchmark on `n` beads and prints one JSON object per line.
 pub fn run(n: usize) -> anyhow::Result<()> {
+    let n = crate::bench_size::checked("neighbors", n)?;
     let build_repeats = scaled_repeats(BUILD_REPEATS, n, 3);
     let check_repeats = scaled_repeats(CHECK_REPEATS, n, 30);
     for phi in [0.45, 0.64] {

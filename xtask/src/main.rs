@@ -41,14 +41,15 @@ enum Task {
     Bench {
         /// Which benchmark to run.
         target: String,
-        /// Beads of the workload (ed, neighbors, rigidity; default 4000).
-        /// The ed and rigidity workloads are FCC crystals: n = 4k³.
-        #[arg(long)]
-        n: Option<usize>,
         /// rigidity only: time the backbone of this finished packing
-        /// (`X-k.dump`, beside `X-k.contacts.dump`) instead.
-        #[arg(long, conflicts_with = "n")]
+        /// (`X-k.dump`, beside `X-k.contacts.dump`) instead of the FCC
+        /// workload of --n beads.
+        #[arg(long)]
         dump: Option<std::path::PathBuf>,
+        /// The workload's size (every benchmark; ed and rigidity are FCC
+        /// crystals, n = 4k³) and md's own options.
+        #[command(flatten)]
+        md: bench_md::BenchMdArgs,
     },
 }
 
@@ -67,13 +68,12 @@ fn main() -> anyhow::Result<()> {
             "rigidity" => bench_rigidity::run_dump(&path),
             other => anyhow::bail!("--dump applies to bench rigidity only, not `{other}`"),
         },
-        Task::Bench { target, n, .. } => match target.as_str() {
-            // One arm per benchmark module: `"md" => bench_md::run(),`
-            "ed" => bench_ed::run(n.unwrap_or(bench_size::DEFAULT_N)),
-            "md" if n.is_some() => anyhow::bail!("bench md does not take --n (yet)"),
-            "md" => bench_md::run(),
-            "neighbors" => bench_neighbors::run(n.unwrap_or(bench_size::DEFAULT_N)),
-            "rigidity" => bench_rigidity::run(n.unwrap_or(bench_size::DEFAULT_N)),
+        Task::Bench { target, md, .. } => match target.as_str() {
+            // One arm per benchmark module.
+            "ed" => bench_ed::run(md.n),
+            "md" => bench_md::run(&md),
+            "neighbors" => bench_neighbors::run(md.n),
+            "rigidity" => bench_rigidity::run(md.n),
             other => anyhow::bail!("unknown benchmark `{other}`"),
         },
     }

@@ -15,6 +15,7 @@ use isopack_contact::{ContactHistory, ForceLanes, HistoryLanes, LANES};
 use isopack_core::ContactRecord;
 
 use isopack_neighbors::NeighborPair;
+use rayon::prelude::*;
 
 /// History of a pair that is not in contact.
 pub(super) const NO_CONTACT: ContactHistory = ContactHistory {
@@ -348,14 +349,16 @@ impl ContactStore {
     /// chunks. Each stashed contact (i, j) is looked up in row i, a few
     /// pairs (the neighbours of one bead within the list's range): time
     /// linear in the number of contacts. Stashed pairs absent from the new
-    /// list, or not allowed to touch, are dropped.
+    /// list, or not allowed to touch, are dropped. The chunks are laid out
+    /// and their candidates listed in parallel; the stashed histories are
+    /// laid on one thread.
     pub(super) fn restore(&mut self, pairs: &[NeighborPair], rows: &[u32], chunks: usize) {
         let chunk_len = pairs.len().div_ceil(chunks).max(1);
         self.chunks.resize_with(chunks, Contacts::default);
-        for (c, contacts) in self.chunks.iter_mut().enumerate() {
+        each_chunk(&mut self.chunks, |c, contacts| {
             let first = (c * chunk_len).min(pairs.len());
             contacts.relisted(&pairs[first..(first + chunk_len).min(pairs.len())]);
-        }
+        });
         for (i, j, history) in &self.carry {
             if !self.allowed.may_touch(*i, *j) {
                 continue;
@@ -371,10 +374,22 @@ impl ContactStore {
             }
         }
         let allowed = &self.allowed;
-        self.chunks
-            .iter_mut()
-            .for_each(|c| c.watch_the_rest(allowed));
+        each_chunk(&mut self.chunks, |_, contacts| {
+            contacts.watch_the_rest(allowed)
+        });
         self.carry.clear();
+    }
+}
+
+/// `f(c, chunk c)` for every chunk, on the current rayon pool when there
+/// are several (one per thread of the contact loop).
+fn each_chunk(chunks: &mut [Contacts], f: impl Fn(usize, &mut Contacts) + Sync) {
+    match chunks {
+        [only] => f(0, only),
+        chunks => chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, contacts)| f(c, contacts)),
     }
 }
 

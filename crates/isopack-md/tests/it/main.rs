@@ -17,3 +17,4 @@ mod memory;
 mod only_between;
 mod strain_rate;
 mod stress;
+mod tiling;
