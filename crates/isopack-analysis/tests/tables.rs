@@ -226,7 +226,11 @@ fn typed_table_i_and_vi_are_the_transcription() {
         "X1", "M1", "M2", "N2", "X1_2", "M1_2", "M2_2", "N3", "X1_3", "M1_3", "M2_3",
     ];
     for cells in targets_table(&text, "## Table VI") {
-        let typed = row(&paper::TABLE_VI, &cells[1], Variant::Definition(Definition::I));
+        let typed = row(
+            &paper::TABLE_VI,
+            &cells[1],
+            Variant::Definition(Definition::I),
+        );
         for (key, cell) in vi.iter().zip(&cells[2..]) {
             match (cell.parse::<f64>(), typed.get(key)) {
                 (Ok(x), Some(r)) => assert!(close(r.value, x), "{} {key}", cells[1]),

@@ -106,9 +106,11 @@ impl Group<'_> {
                 break;
             }
         }
+        // Only rattlers at rest have contacts: one given up is still moving.
+        let at_rest = |k: usize| residual[k] <= REST;
         let contacts = constraints
             .iter()
-            .filter(|c| c.lambda > CONTACT_FORCE)
+            .filter(|c| c.lambda > CONTACT_FORCE && at_rest(c.a) && c.b.is_none_or(at_rest))
             .map(|c| (self.moving[c.a], c.bead as u32, c.lambda))
             .collect();
         Rest { contacts, residual }
