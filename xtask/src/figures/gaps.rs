@@ -11,7 +11,7 @@ use isopack_prep::State;
 use isopack_structure::{fit_power_law, gap_coordination, PowerLaw};
 
 use super::output::{band, delta, log_grid, pm, table};
-use super::{Drawn, FigureSample};
+use super::{Definition, Drawn, FigureSample};
 
 /// Smallest gap fitted in Figs. 7–9: below it the gap is of the order of
 /// the contact deflections (κ⁻¹; the paper's Figs. 7–9 start there).
@@ -21,39 +21,20 @@ const FIT_FROM: f64 = 1e-4;
 /// "extends to smaller and smaller h values as κ increases").
 const FIG4_FIT_FROM: f64 = 1e-3;
 
-/// The paper's three definitions of z(h).
-#[derive(Clone, Copy, PartialEq)]
-enum Definition {
-    /// Definition I, all beads; offset z = 2N_c/n.
-    AllBeads,
-    /// Definition II, all beads with the rattlers settled onto the
-    /// backbone; offset z^II(0), the contacts after settling.
-    Settled,
-    /// Definition III, backbone beads only; offset z*.
-    Backbone,
+/// B of eq. 32: z(0) of the definition, from the backbone metrics.
+fn b_of(definition: Definition, s: &FigureSample<'_>) -> anyhow::Result<f64> {
+    let m = &s.analysis.metrics;
+    Ok(match definition {
+        Definition::AllBeads => m.z,
+        Definition::Settled => s.settled()?.1,
+        Definition::Backbone => m.z_star.unwrap_or(0.0),
+    })
 }
 
-impl Definition {
-    /// B of eq. 32: z(0) of the definition, from the backbone metrics.
-    fn offset(self, s: &FigureSample<'_>) -> anyhow::Result<f64> {
-        let m = &s.analysis.metrics;
-        Ok(match self {
-            Definition::AllBeads => m.z,
-            Definition::Settled => s.settled()?.1,
-            Definition::Backbone => m.z_star.unwrap_or(0.0),
-        })
-    }
-
-    fn z(self, s: &FigureSample<'_>, gaps: &[f64]) -> anyhow::Result<Vec<f64>> {
-        Ok(match self {
-            Definition::AllBeads => gap_coordination(s.packing, gaps, None)?,
-            Definition::Settled => gap_coordination(&s.settled()?.0, gaps, None)?,
-            Definition::Backbone => {
-                let backbone = s.analysis.backbone.in_backbone.as_slice();
-                gap_coordination(s.packing, gaps, Some(backbone))?
-            }
-        })
-    }
+/// z(h) of one sample under `definition`, at each gap of `gaps`.
+fn z_of(definition: Definition, s: &FigureSample<'_>, gaps: &[f64]) -> anyhow::Result<Vec<f64>> {
+    let (packing, selection) = definition.beads(s)?;
+    Ok(gap_coordination(packing, gaps, selection)?)
 }
 
 /// z(h) − B of one state and definition, averaged over samples, and the
@@ -90,8 +71,8 @@ fn excess(
     let mut curves = Vec::new();
     let (mut betas, mut prefactors) = (Vec::new(), Vec::new());
     for s in samples {
-        let offset = definition.offset(s)?;
-        let z = definition.z(s, gaps)?;
+        let offset = b_of(definition, s)?;
+        let z = z_of(definition, s, gaps)?;
         // A sample whose z(h) never exceeds B in the range (an empty
         // backbone in a small test packing) has no fit; the others count.
         if let Some(law) = fit_in_range(gaps, &z, offset, range) {
@@ -291,14 +272,14 @@ pub(super) fn figure_6<'s, 'a>(
         let samples = of(state);
         let curves = samples
             .iter()
-            .map(|s| Definition::Settled.z(s, &gaps))
+            .map(|s| z_of(Definition::Settled, s, &gaps))
             .collect::<anyhow::Result<Vec<_>>>()?;
         let mean = band(&curves);
         let at = |h: f64| mean[(h / 0.002).round() as usize];
         // z^II(0) from the contacts: the settled rattlers' gaps are ±1e-16.
         let contacts = samples
             .iter()
-            .map(|s| Definition::Settled.offset(s))
+            .map(|s| b_of(Definition::Settled, s))
             .collect::<anyhow::Result<Vec<_>>>()?;
         rows.push(vec![
             state.to_string(),

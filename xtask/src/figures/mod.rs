@@ -104,6 +104,44 @@ impl<'a> FigureSample<'a> {
     }
 }
 
+/// The paper's three readings of a packing's geometry (Sec. III A): I, the
+/// beads as simulated; II, the rattlers settled onto the backbone; III, the
+/// backbone alone.
+#[derive(Clone, Copy, PartialEq)]
+enum Definition {
+    /// Definition I, all beads where the compression left them.
+    AllBeads,
+    /// Definition II, all beads with the rattlers settled onto the
+    /// backbone.
+    Settled,
+    /// Definition III, the backbone beads only.
+    Backbone,
+}
+
+impl Definition {
+    /// The packing a measurement reads under this definition, and the
+    /// beads it is restricted to (`None`: all).
+    fn beads<'s>(
+        self,
+        s: &'s FigureSample<'_>,
+    ) -> anyhow::Result<(&'s Packing, Option<&'s [bool]>)> {
+        Ok(match self {
+            Definition::AllBeads => (s.packing, None),
+            Definition::Settled => (&s.settled()?.0, None),
+            Definition::Backbone => (s.packing, Some(s.analysis.backbone.in_backbone.as_slice())),
+        })
+    }
+
+    /// The paper's superscript.
+    fn numeral(self) -> &'static str {
+        match self {
+            Definition::AllBeads => "I",
+            Definition::Settled => "II",
+            Definition::Backbone => "III",
+        }
+    }
+}
+
 /// The figures this module draws from the packings (Fig. 12 runs MD tests
 /// of its own, `crate::appendix_e`), and those `reproduce --all` draws.
 pub const FIGURES: [u32; 11] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];

@@ -1,6 +1,8 @@
-//! Figs. 3 and 5: the pair correlation g(r) near and past contact, for all
-//! beads (definition I) and, in Fig. 3, the backbone alone (definition
-//! III), averaged over samples.
+//! Figs. 3 and 5: the pair correlation g(r) near and past contact under
+//! definitions I (the beads as simulated) and II (rattlers settled onto
+//! the backbone), averaged over samples: A in Fig. 3, B, C, D in Fig. 5.
+//! The paper finds the two "coincide on this scale" but for the peak as
+//! r → a⁺; the summary measures how far apart they are.
 
 use isopack_analysis::Stat;
 use isopack_plot::{Axis, Figure, Legend, Mark, Series};
@@ -8,7 +10,7 @@ use isopack_prep::State;
 use isopack_structure::{pair_correlation, RadialBins};
 
 use super::output::{band, pm, stat, table};
-use super::{Drawn, FigureSample};
+use super::{Definition, Drawn, FigureSample};
 
 /// g(r) on 1 ≤ r/a < 2.2 (the paper draws 1–2; the extra 0.2a shows the
 /// drop at 2a), bins of 0.005a; cut at half the smallest cell length in
@@ -18,6 +20,10 @@ const R_MAX: f64 = 2.2;
 const BIN_WIDTH: f64 = 0.005;
 /// Drawn range of g: the contact peak of the first bins goes far above.
 const G_MAX: f64 = 4.0;
+/// Where the contact peak ends, for comparing g^I and g^II past it: the
+/// settled rattlers add their contacts to the peak (its weight differs by
+/// design), not to the rest of the curve.
+const PEAK_END: f64 = 1.02;
 
 /// One state's curves and features.
 struct Curve {
@@ -25,7 +31,7 @@ struct Curve {
     g: Vec<Stat>,
 }
 
-/// Fig. 3 (A: definitions I and III) or Fig. 5 (B, C, D: definition I).
+/// Fig. 3 (A) or Fig. 5 (B, C, D): g^I and g^II of each state.
 pub(super) fn figure<'s, 'a>(
     number: u32,
     wanted: &[(State, Option<usize>)],
@@ -40,26 +46,22 @@ pub(super) fn figure<'s, 'a>(
     let mut rows = Vec::new();
     for &(state, _) in wanted {
         let samples = of(state);
-        let definitions: &[(&str, bool)] = if number == 3 {
-            &[("I, all beads", false), ("III, backbone", true)]
-        } else {
-            &[("I, all beads", false)]
-        };
-        for &(definition, backbone_only) in definitions {
-            let curve = curve(&samples, backbone_only)?;
+        let phi = stat(
+            &samples
+                .iter()
+                .map(|s| s.packing.solid_fraction())
+                .collect::<Vec<_>>(),
+        );
+        let [one, two] = [Definition::AllBeads, Definition::Settled]
+            .map(|definition| curve(&samples, definition).map(|c| (definition, c)));
+        let (one, two) = (one?, two?);
+        for (definition, curve) in [&one, &two] {
             let points = curve.r.iter().zip(&curve.g).map(|(&r, g)| (r, g.mean));
-            figure = figure.with(Series::new(
-                &format!("{state}, g {definition}"),
-                Mark::Line,
-                points,
-            ));
-            let phi = stat(
-                &samples
-                    .iter()
-                    .map(|s| s.packing.solid_fraction())
-                    .collect::<Vec<_>>(),
-            );
-            rows.push(features(&format!("{state} ({definition})"), phi, &curve));
+            let label = format!("{state}, g^{}", definition.numeral());
+            figure = figure.with(Series::new(&label, Mark::Line, points));
+            let mut row = features(&format!("{state} ({})", definition.numeral()), phi, curve);
+            row.extend(apart(&one.1, curve));
+            rows.push(row);
         }
     }
     let header = [
@@ -68,19 +70,23 @@ pub(super) fn figure<'s, 'a>(
         "trough: min g on 1.1–1.5 at r/a",
         "g(√3 a⁻) / g(√3 a⁺)",
         "g(2a⁻) / g(2a⁺)",
+        "peak weight, r < 1.02a",
+        "largest Δg from g^I past the peak",
     ];
     let summary = format!(
-        "Fig. {number}: g(r), bins of 0.005a, mean over samples. The paper: a \
-         split second peak with sharp drops at √3·a and 2a; the trough between \
-         1.1a and 1.5a deepens with Φ. Drops: largest g in the 0.03a below the \
-         distance over the mean g in the 0.03a above it.\n\n{}",
+        "Fig. {number}: g^I(r) and g^II(r), bins of 0.005a, mean over samples. \
+         The paper: the two coincide on this scale but for the peak as r → a⁺; \
+         a split second peak with sharp drops at √3·a and 2a; the trough \
+         between 1.1a and 1.5a deepens with Φ. Drops: largest g in the 0.03a \
+         below the distance over the mean g in the 0.03a above it. Peak \
+         weight: ∫ g dr over the contact peak.\n\n{}",
         table(&header, &rows)
     );
     Ok(Drawn { figure, summary })
 }
 
-/// Mean g(r) over `samples`, of all beads or the backbone alone.
-fn curve(samples: &[&FigureSample<'_>], backbone_only: bool) -> anyhow::Result<Curve> {
+/// Mean g(r) over `samples` under `definition`.
+fn curve(samples: &[&FigureSample<'_>], definition: Definition) -> anyhow::Result<Curve> {
     let half_cell = samples
         .iter()
         .map(|s| 0.5 * s.packing.cell.lengths().min_element())
@@ -90,8 +96,8 @@ fn curve(samples: &[&FigureSample<'_>], backbone_only: bool) -> anyhow::Result<C
     let mut r = Vec::new();
     let mut curves = Vec::new();
     for s in samples {
-        let selection = backbone_only.then_some(s.analysis.backbone.in_backbone.as_slice());
-        let g = pair_correlation(s.packing, bins, selection)?;
+        let (packing, selection) = definition.beads(s)?;
+        let g = pair_correlation(packing, bins, selection)?;
         r = g.r;
         curves.push(g.g);
     }
@@ -123,4 +129,18 @@ fn features(label: &str, phi: Stat, curve: &Curve) -> Vec<String> {
         drop(3f64.sqrt()),
         drop(2.0),
     ]
+}
+
+/// The contact peak's weight ∫ g dr on r < [`PEAK_END`] and the largest
+/// |g − g^I| past it (how far `curve` is from definition I's).
+fn apart(reference: &Curve, curve: &Curve) -> [String; 2] {
+    let weight: f64 = (0..curve.r.len())
+        .filter(|&k| curve.r[k] < PEAK_END)
+        .map(|k| curve.g[k].mean * BIN_WIDTH)
+        .sum();
+    let largest = (0..curve.r.len())
+        .filter(|&k| curve.r[k] >= PEAK_END)
+        .map(|k| (curve.g[k].mean - reference.g[k].mean).abs())
+        .fold(0.0, f64::max);
+    [format!("{weight:.4}"), format!("{largest:.3}")]
 }
