@@ -33,6 +33,8 @@ use isopack_structure::{Backbone, Threshold};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::run::RunArgs;
+
 /// Tests per pressure by default (the paper: 10).
 pub const TESTS_PER_PRESSURE: usize = 10;
 /// Duration of a test by default, in turns 2π/ω0 (the paper's stable beads
@@ -44,54 +46,41 @@ pub const TURNS: f64 = 1.0;
 /// with the defaults), for a shorter or smaller set of tests.
 #[derive(clap::Args, Debug)]
 pub struct AppendixEArgs {
-    /// Beads per sample (n = 4k³).
-    #[arg(long, default_value_t = 4000, allow_negative_numbers = true)]
-    n: usize,
-    /// Samples per pressure.
-    #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
-    samples: usize,
-    /// Output directory (the step cache in `cache/`, the tests' in
-    /// `appendix-e/`).
-    #[arg(long, default_value = "target/reproduce")]
-    out: PathBuf,
-    /// Seed of the first sample; sample k uses seed + k.
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-    seed: u64,
-    /// Tests run at once (one thread each); default: the machine's cores.
-    #[arg(long, allow_negative_numbers = true)]
-    threads: Option<usize>,
-    /// Time limit of each MD compression, in τ (part of the steps' keys).
-    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
-    max_time: f64,
     /// Mechanisms tested per pressure (each with both contact sets).
     #[arg(long, default_value_t = TESTS_PER_PRESSURE, allow_negative_numbers = true)]
     tests: usize,
     /// Longest duration of a test, in turns 2π/ω0.
     #[arg(long, default_value_t = TURNS, allow_negative_numbers = true)]
     turns: f64,
+    /// The run options (`--samples` per pressure; `--threads`: tests run
+    /// at once). The tests run on this machine: the SLURM options are
+    /// refused.
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 /// `cargo xtask appendix-e`: the tests, counts and Fig. 12.
 pub fn run(args: AppendixEArgs) -> anyhow::Result<()> {
-    if isopack_core::fcc_edge_cells(args.n).is_none() {
+    args.run.check()?;
+    if args.run.slurm.submits() || args.run.only_sample()?.is_some() {
         anyhow::bail!(
-            "--n {}: the FCC start needs n = 4k³ (108, 256, 500, …, 4000)",
-            args.n
+            "appendix-e runs its tests on this machine: --slurm and --sample do not apply"
         );
     }
-    if args.samples == 0 || args.tests == 0 || args.threads == Some(0) {
-        anyhow::bail!("--samples, --tests and --threads must be at least 1");
+    if args.tests == 0 {
+        anyhow::bail!("--tests must be at least 1");
     }
     if !(args.turns.is_finite() && args.turns > 0.0) {
         anyhow::bail!("--turns {}: a positive, finite number of turns", args.turns);
     }
+    let (n, samples) = args.run.size();
     let md = write(&Options {
-        out: &args.out,
-        n: args.n,
-        samples: args.samples,
-        seed: args.seed,
-        max_time: args.max_time,
-        threads: args.threads,
+        out: &args.run.out,
+        n,
+        samples,
+        seed: args.run.seed,
+        max_time: args.run.max_time,
+        threads: args.run.threads,
         tests: args.tests,
         turns: args.turns,
     })?;

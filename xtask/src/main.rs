@@ -3,6 +3,7 @@
 //! `main` only dispatches; each task lives in its own module.
 
 mod appendix_e;
+mod bench_cores;
 mod bench_ed;
 mod bench_md;
 mod bench_neighbors;
@@ -37,7 +38,7 @@ enum Task {
     AppendixE(appendix_e::AppendixEArgs),
     /// Draw the paper's figures from finished packings written as LAMMPS dumps.
     FiguresFromDumps(figures::FiguresFromDumpsArgs),
-    /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity).
+    /// Run a benchmark and print one JSON object per line (md, ed, neighbors, rigidity, cores).
     Bench {
         /// Which benchmark to run.
         target: String,
@@ -70,6 +71,7 @@ fn main() -> anyhow::Result<()> {
         },
         Task::Bench { target, md, .. } => match target.as_str() {
             // One arm per benchmark module.
+            "cores" => bench_cores::run(),
             "ed" => bench_ed::run(md.n),
             "md" => bench_md::run(&md),
             "neighbors" => bench_neighbors::run(md.n),

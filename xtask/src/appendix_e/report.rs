@@ -242,8 +242,9 @@ fn test_json(context: &Context<'_>, d: &Done) -> serde_json::Value {
 
 /// Fig. 12: each pre-existing-contacts test's path of i's centre in the
 /// plane orthogonal to e, in units of its D (the free motion is the unit
-/// circle), solid at 1 kPa, dashed at 10 kPa; square, so circles look
-/// round.
+/// circle), solid at 1 kPa, dashed at 10 kPa; one unit is as long on
+/// both axes, so circles look round, and the legend has the free room on
+/// the left, clear of the paths.
 fn figure_12(context: &Context<'_>, done: &[Done]) -> anyhow::Result<Figure> {
     let circle = (0..=120).map(|k| {
         let phi = std::f64::consts::TAU * k as f64 / 120.0;
@@ -251,12 +252,11 @@ fn figure_12(context: &Context<'_>, done: &[Done]) -> anyhow::Result<Figure> {
     });
     let mut figure = Figure::new(
         "Fig. 12: divalent beads' paths ⊥ e, pre-existing contacts only",
-        Axis::linear("x / D", -1.6, 1.6)?,
+        Axis::linear("x / D", -3.4, 1.6)?,
         Axis::linear("y / D", -1.6, 1.6)?,
     )
-    .sized(1000, 1000)?
-    // The paths start at (1, 0) and turn counter-clockwise.
-    .legend_at(Legend::LowerLeft)
+    .sized(1560, 1000)?
+    .legend_at(Legend::UpperLeft)
     .with(Series::new(
         "E1–E2: circle of radius D",
         Mark::Points,

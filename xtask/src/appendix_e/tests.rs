@@ -120,7 +120,40 @@ fn a_cached_test_is_read_back_and_the_report_is_written() {
     let reader = png::Decoder::new(std::io::Cursor::new(png))
         .read_info()
         .unwrap();
-    assert_eq!((reader.info().width, reader.info().height), (1000, 1000));
+    assert_eq!((reader.info().width, reader.info().height), (1560, 1000));
     assert!(out.join("figure-12.csv").exists() && out.join("figure-12.svg").exists());
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `cargo xtask appendix-e ARGS…`, parsed as clap would.
+fn parsed(args: &[&str]) -> super::AppendixEArgs {
+    #[derive(clap::Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: super::AppendixEArgs,
+    }
+    let argv = std::iter::once("appendix-e").chain(args.iter().copied());
+    <Cli as clap::Parser>::try_parse_from(argv).unwrap().args
+}
+
+#[test]
+fn bad_options_are_refused_before_any_work() {
+    let out = std::env::temp_dir().join(format!("isopack-appendix-e-bad-{}", std::process::id()));
+    let out = out.to_str().unwrap();
+    for (args, names) in [
+        (&["--n", "100"][..], "--n 100"),
+        (&["--turns", "0"], "--turns 0"),
+        (&["--turns", "NaN"], "--turns NaN"),
+        (&["--tests", "0"], "--tests"),
+        (&["--threads", "0"], "--threads 0"),
+        (&["--slurm"], "--slurm"),
+    ] {
+        let all: Vec<&str> = args.iter().copied().chain(["--out", out]).collect();
+        let error = super::run(parsed(&all)).unwrap_err().to_string();
+        assert!(error.contains(names), "{args:?}: {error}");
+    }
+    assert!(
+        !std::path::Path::new(out).exists(),
+        "nothing written for bad options"
+    );
 }
