@@ -64,8 +64,13 @@ fn crystalline_order(packing: &Packing) -> Result<SampleRows, AnalysisError> {
     Ok(rows)
 }
 
-/// x_i under definitions I and II, and definition II's coordination
-/// against eq. 33.
+/// Resolutions of Table V's near-pair count (key, gap in a): about 20 and
+/// 200 times the contact deflection κ⁻¹ at 1 kPa.
+const NEAR_GAPS: [(&str, f64); 2] = [("x2_gap_1e-4", 1e-4), ("x2_gap_1e-3", 1e-3)];
+
+/// x_i under definitions I and II, definition II's coordination against
+/// eq. 33, and x2^II when pairs nearer than a small gap count as contacts
+/// (could the paper's x2^II = 0 be a coarser contact count?).
 fn contacts_per_bead(
     packing: &Packing,
     analysis: &Analysis,
@@ -102,6 +107,11 @@ fn contacts_per_bead(
         .filter(|&b| analysis.backbone.valence[b] == 2 && settled.valence[b] > 2)
         .count();
     put(&mut rows, two, "divalent_changed", Some(changed as f64));
+    for (key, gap) in NEAR_GAPS {
+        let valence = settled.valence_within(packing, &analysis.backbone, gap)?;
+        let divalent = valence.iter().filter(|&&v| v == 2).count();
+        put(&mut rows, two, key, Some(divalent as f64 / n));
+    }
     put(
         &mut rows,
         two,

@@ -149,6 +149,16 @@ impl TableId {
                     c("rr_per_bead", "N_rr/n", 1.0),
                     c("new_per_rattler", "new contacts per rattler", 1.0),
                     c("divalent_changed", "divalent beads gaining contacts", 1.0),
+                    c(
+                        "x2_gap_1e-4",
+                        "x2 with pairs within 1e-4 a as contacts (%)",
+                        100.0,
+                    ),
+                    c(
+                        "x2_gap_1e-3",
+                        "x2 with pairs within 1e-3 a as contacts (%)",
+                        100.0,
+                    ),
                     c("unsettled", "rattlers not settled", 1.0),
                     c("max_residual", "largest force residual of a rattler", 1.0),
                 ]);

@@ -30,9 +30,12 @@
 
 mod joint;
 
-use isopack_core::{Cell, DVec3, Packing, ParamError};
+use std::collections::HashSet;
+
+use isopack_core::{Beads, Cell, DVec3, Packing, ParamError};
 
 use crate::network::contact_distribution;
+use crate::pairs::pairs_within;
 use crate::{Backbone, StructureError};
 
 /// Obstacles farther than this from the rattler's centre (in a) are
@@ -106,6 +109,40 @@ impl Settled {
     pub fn z(&self) -> f64 {
         let total: u64 = self.valence.iter().map(|&v| v as u64).sum();
         total as f64 / self.valence.len().max(1) as f64
+    }
+
+    /// Contacts per bead under definition II when every other pair of
+    /// beads closer than a(1 + `gap`) counts as a contact too: what a
+    /// geometric count at a resolution of `gap` (in a, ≥ 0) would report.
+    /// `packing` and `backbone` are the ones that were settled.
+    pub fn valence_within(
+        &self,
+        packing: &Packing,
+        backbone: &Backbone,
+        gap: f64,
+    ) -> Result<Vec<u32>, StructureError> {
+        ParamError::non_negative("gap", gap)?;
+        if backbone.n() != packing.n() || self.s.len() != packing.n() {
+            return Err(StructureError::ForeignBackbone);
+        }
+        let key = |i: u32, j: u32| (i.min(j), i.max(j));
+        let counted: HashSet<(u32, u32)> = (backbone.contacts.iter())
+            .map(|&c| key(packing.contacts[c].i, packing.contacts[c].j))
+            .chain(self.contacts.iter().map(|&(i, j)| key(i, j)))
+            .collect();
+        let moved = Packing {
+            beads: Beads::at_rest(self.s.clone()),
+            contacts: Vec::new(),
+            ..packing.clone()
+        };
+        let mut valence = self.valence.clone();
+        for pair in pairs_within(&moved, 1.0 + gap, &vec![true; packing.n()])? {
+            if pair.branch.length() < 1.0 + gap && !counted.contains(&key(pair.i, pair.j)) {
+                valence[pair.i as usize] += 1;
+                valence[pair.j as usize] += 1;
+            }
+        }
+        Ok(valence)
     }
 }
 

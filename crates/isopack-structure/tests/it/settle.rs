@@ -279,3 +279,38 @@ fn an_uncaged_rattler_is_given_up_after_one_diameter() {
         "moved {moved} a before being given up"
     );
 }
+
+/// The pocket of `rattler_comes_to_rest_in_a_pocket` with a fourth frozen
+/// bead beside the rattler's resting point, 5e-4 a from touching it: a
+/// count at a resolution finer than that gap sees definition II's
+/// valences; a coarser one counts the near pair as a contact at both ends.
+#[test]
+fn a_near_pair_counts_as_a_contact_only_past_its_gap() {
+    let centre = DVec3::new(5.0, 5.0, 5.0);
+    let radius = 1.2 / 3f64.sqrt();
+    let rest = centre + DVec3::Z * (1.0 - radius * radius).sqrt();
+    let mut beads: Vec<DVec3> = (0..3)
+        .map(|k| {
+            let t = k as f64 * std::f64::consts::TAU / 3.0;
+            centre + radius * DVec3::new(t.cos(), t.sin(), 0.0)
+        })
+        .collect();
+    // Opposite the side the rattler comes from, so it never touches it.
+    beads.push(rest - DVec3::X * (1.0 + 5e-4));
+    beads.push(centre + DVec3::new(0.31, -0.07, 1.6));
+    let p = packing_at(DVec3::splat(10.0), &beads);
+    let bb = backbone(5, &[4]);
+    let settled = settle_rattlers_under(&p, &bb, |_| -DVec3::Z, 100).expect("settles");
+    assert!((position(&p, &settled, 4, centre) - rest).length() < 1e-9);
+    assert_eq!(settled.valence, vec![1, 1, 1, 0, 3]);
+    for gap in [0.0, 1e-4, 4.9e-4] {
+        let within = settled.valence_within(&p, &bb, gap).unwrap();
+        assert_eq!(within, settled.valence, "gap {gap}");
+    }
+    for gap in [5.1e-4, 1e-3] {
+        let within = settled.valence_within(&p, &bb, gap).unwrap();
+        assert_eq!(within, vec![1, 1, 1, 1, 4], "gap {gap}");
+    }
+    let error = settled.valence_within(&p, &bb, -1e-3).unwrap_err();
+    assert!(error.to_string().contains("gap"), "{error}");
+}
