@@ -20,6 +20,10 @@ const FIT_FROM: f64 = 1e-4;
 /// power law below about 1e-3 a at κ = 39000 (the paper: the regime
 /// "extends to smaller and smaller h values as κ increases").
 const FIG4_FIT_FROM: f64 = 1e-3;
+/// Start of Fig. 4's second fit, the upper decade of the paper's range,
+/// where its line is drawn: the fitted β depends on the range when the
+/// local slope of z(h) − B drifts with h.
+const FIG4_UPPER_FROM: f64 = 1e-2;
 
 /// B of eq. 32: z(0) of the definition, from the backbone metrics.
 fn b_of(definition: Definition, s: &FigureSample<'_>) -> anyhow::Result<f64> {
@@ -163,15 +167,33 @@ pub(super) fn figure_4(samples: &[&FigureSample<'_>]) -> anyhow::Result<Drawn> {
         .with(two.series("A, z^II − z^II(0)"))
         .with(three.series("A, z^III − z*"))
         .with(paper);
-    let rows = vec![
+    let mut rows = vec![
         fit_row("A", "I", &one, 0.6),
         fit_row("A", "II", &two, 0.6),
         fit_row("A", "III", &three, 0.6),
     ];
+    let upper = (FIG4_UPPER_FROM, fit_to);
+    for definition in [
+        Definition::AllBeads,
+        Definition::Settled,
+        Definition::Backbone,
+    ] {
+        let label = format!(
+            "{}, {FIG4_UPPER_FROM} ≤ h/a ≤ {fit_to}",
+            definition.numeral()
+        );
+        rows.push(fit_row(
+            "A",
+            &label,
+            &excess(samples, definition, &gaps, upper)?,
+            0.6,
+        ));
+    }
     let summary = format!(
         "Fig. 4: z(h) of A, fitted on {FIG4_FIT_FROM} ≤ h/a ≤ {fit_to} sample by \
-         sample (B = z for I, z^II(0) for II, z* for III). The paper: all definitions grow as \
-         z(0) + C h^0.6 up to h ≈ 0.3a, z^III with C = 11.\n\n{}",
+         sample (B = z for I, z^II(0) for II, z* for III), and on the upper decade alone. \
+         The paper: all definitions grow as z(0) + C h^0.6 up to h ≈ 0.3a, z^III with \
+         C = 11.\n\n{}",
         fit_table(&rows)
     );
     Ok(Drawn { figure, summary })
