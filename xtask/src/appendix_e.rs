@@ -37,10 +37,11 @@ use crate::run::RunArgs;
 
 /// Tests per pressure by default (the paper: 10).
 pub const TESTS_PER_PRESSURE: usize = 10;
-/// Duration of a test by default, in turns 2π/ω0 (the paper's stable beads
-/// "turn several times"; an unstable network shows within a fraction of a
-/// turn).
-pub const TURNS: f64 = 1.0;
+/// Duration of a test by default, in turns 2π/ω0. The paper's stable
+/// beads "turn several times"; at n = 4000 one pre-existing network of ten
+/// at 1 kPa broke only after 1.4 turns (docs/RESULTS.md), so one turn is
+/// too short to call a test stable.
+pub const TURNS: f64 = 3.0;
 
 /// Options of `cargo xtask appendix-e` (what `reproduce --figure 12` runs
 /// with the defaults), for a shorter or smaller set of tests.

@@ -10,6 +10,9 @@
 //!   the 32 MiB L3 of the development VM), the access pattern of a
 //!   memory-bound MD step at large n. Two threads give what the memory
 //!   system adds for a second core.
+//! - **stream in L3**: the same over arrays of 4 MiB each (12 MiB in all:
+//!   beyond each core's L2, within the shared L3), the regime of the MD
+//!   step at n ≈ 4000–32000.
 //!
 //! The speedup is the two threads' throughput over one thread's, same
 //! work per thread for compute, same total arrays (split in halves) for
@@ -23,12 +26,14 @@ use std::time::Instant;
 const COMPUTE_ITERATIONS: u64 = 400_000_000;
 /// Independent accumulators (enough to fill the FMA pipelines).
 const CHAINS: usize = 8;
-/// f64 values per stream array: 64 MiB.
-const STREAM_LEN: usize = 8 << 20;
-/// Passes of the triad over the arrays.
-const STREAM_PASSES: usize = 20;
+/// The stream cases: (name, f64 values per array, passes of the triad),
+/// each case about 12 GiB of traffic.
+const STREAMS: [(&str, usize, usize); 2] = [
+    ("cores.stream", 8 << 20, 60),
+    ("cores.stream_l3", 1 << 19, 1280),
+];
 /// Timed repetitions; the fastest is reported.
-const REPEATS: usize = 3;
+const REPEATS: usize = 5;
 
 /// Runs both kernels and prints one JSON object per line.
 pub fn run() -> anyhow::Result<()> {
@@ -36,15 +41,18 @@ pub fn run() -> anyhow::Result<()> {
     let two = best(|| compute_wall(2));
     // Same work per thread: two threads do twice the work.
     print("cores.compute", one, two, 2.0 * one / two)?;
-    let one = best(|| stream_wall(1));
-    let two = best(|| stream_wall(2));
-    let gib = 3.0 * (STREAM_LEN * 8 * STREAM_PASSES) as f64 / f64::from(1u32 << 30);
-    print("cores.stream", one, two, one / two)?;
-    crate::stdout::line(format_args!(
-        "{{\"name\":\"cores.stream.bandwidth\",\"one_thread_gib_s\":{:.2},\"two_threads_gib_s\":{:.2}}}",
-        gib / one,
-        gib / two
-    ))
+    for (name, len, passes) in STREAMS {
+        let one = best(|| stream_wall(1, len, passes));
+        let two = best(|| stream_wall(2, len, passes));
+        print(name, one, two, one / two)?;
+        let gib = 3.0 * (len * 8 * passes) as f64 / f64::from(1u32 << 30);
+        crate::stdout::line(format_args!(
+            "{{\"name\":\"{name}.bandwidth\",\"one_thread_gib_s\":{:.2},\"two_threads_gib_s\":{:.2}}}",
+            gib / one,
+            gib / two
+        ))?;
+    }
+    Ok(())
 }
 
 fn print(name: &str, one: f64, two: f64, speedup: f64) -> anyhow::Result<()> {
@@ -72,21 +80,22 @@ fn compute_wall(threads: usize) -> f64 {
     })
 }
 
-/// Wall time of the triad over the three arrays, split among `threads`.
-fn stream_wall(threads: usize) -> f64 {
+/// Wall time of `passes` triads over three arrays of `len` values, split
+/// among `threads`.
+fn stream_wall(threads: usize, len: usize, passes: usize) -> f64 {
     // Every array written before timing, so no page is first touched in
     // the timed passes.
-    let b = vec![1.0f64; STREAM_LEN];
-    let c = vec![2.0f64; STREAM_LEN];
-    let mut a = vec![0.5f64; STREAM_LEN];
-    let chunk = STREAM_LEN / threads;
+    let b = vec![1.0f64; len];
+    let c = vec![2.0f64; len];
+    let mut a = vec![0.5f64; len];
+    let chunk = len / threads;
     let parts: Vec<_> = a
         .chunks_mut(chunk)
         .zip(b.chunks(chunk).zip(c.chunks(chunk)))
         .collect();
     together(parts, |(a, (b, c))| {
         let s = black_box(3.0);
-        for _ in 0..STREAM_PASSES {
+        for _ in 0..passes {
             for ((a, b), c) in a.iter_mut().zip(b).zip(c) {
                 *a = b + s * c;
             }
