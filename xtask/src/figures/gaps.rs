@@ -41,12 +41,18 @@ fn z_of(definition: Definition, s: &FigureSample<'_>, gaps: &[f64]) -> anyhow::R
     Ok(gap_coordination(packing, gaps, selection)?)
 }
 
-/// z(h) − B of one state and definition, averaged over samples, and the
-/// per-sample fits over `range`.
+/// z(h) − B of one state and definition: each sample's curve and B, and
+/// their mean, fitted per range by [`Excess::fit`].
 struct Excess {
     gaps: Vec<f64>,
+    /// Each sample's z(h) and its B.
+    samples: Vec<(Vec<f64>, f64)>,
     excess: Vec<Stat>,
-    /// `None` when no sample could be fitted.
+}
+
+/// Eq. 32 fitted sample by sample on one range; `None` when no sample
+/// could be fitted.
+struct Fit {
     beta: Option<Stat>,
     prefactor: Option<Stat>,
 }
@@ -70,30 +76,35 @@ fn excess(
     samples: &[&FigureSample<'_>],
     definition: Definition,
     gaps: &[f64],
-    range: (f64, f64),
 ) -> anyhow::Result<Excess> {
-    let mut curves = Vec::new();
-    let (mut betas, mut prefactors) = (Vec::new(), Vec::new());
-    for s in samples {
-        let offset = b_of(definition, s)?;
-        let z = z_of(definition, s, gaps)?;
-        // A sample whose z(h) never exceeds B in the range (an empty
-        // backbone in a small test packing) has no fit; the others count.
-        if let Some(law) = fit_in_range(gaps, &z, offset, range) {
-            betas.push(law.exponent);
-            prefactors.push(law.prefactor);
-        }
-        curves.push(z.iter().map(|zh| zh - offset).collect());
-    }
+    let samples = samples
+        .iter()
+        .map(|s| Ok((z_of(definition, s, gaps)?, b_of(definition, s)?)))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let curves: Vec<Vec<f64>> = (samples.iter())
+        .map(|(z, offset)| z.iter().map(|zh| zh - offset).collect())
+        .collect();
     Ok(Excess {
         gaps: gaps.to_vec(),
         excess: band(&curves),
-        beta: Stat::of(&betas),
-        prefactor: Stat::of(&prefactors),
+        samples,
     })
 }
 
 impl Excess {
+    /// Eq. 32 fitted on `range`, sample by sample.
+    fn fit(&self, range: (f64, f64)) -> Fit {
+        // A sample whose z(h) never exceeds B in the range (an empty
+        // backbone in a small test packing) has no fit; the others count.
+        let laws: Vec<PowerLaw> = (self.samples.iter())
+            .filter_map(|(z, offset)| fit_in_range(&self.gaps, z, *offset, range))
+            .collect();
+        Fit {
+            beta: Stat::of(&laws.iter().map(|l| l.exponent).collect::<Vec<_>>()),
+            prefactor: Stat::of(&laws.iter().map(|l| l.prefactor).collect::<Vec<_>>()),
+        }
+    }
+
     /// The mean curve, for drawing (points ≤ 0 are dropped by the log axis).
     fn series(&self, label: &str) -> Series {
         let points = self
@@ -153,10 +164,9 @@ fn log_log(title: &str, curves: &[&Excess]) -> anyhow::Result<Figure> {
 pub(super) fn figure_4(samples: &[&FigureSample<'_>]) -> anyhow::Result<Drawn> {
     let fit_to = 0.3;
     let gaps = log_grid(1e-6, 1.0, 10);
-    let range = (FIG4_FIT_FROM, fit_to);
-    let one = excess(samples, Definition::AllBeads, &gaps, range)?;
-    let two = excess(samples, Definition::Settled, &gaps, range)?;
-    let three = excess(samples, Definition::Backbone, &gaps, range)?;
+    let one = excess(samples, Definition::AllBeads, &gaps)?;
+    let two = excess(samples, Definition::Settled, &gaps)?;
+    let three = excess(samples, Definition::Backbone, &gaps)?;
     let paper = Series::new(
         "paper: z^III − z* = 11 h^0.6",
         Mark::Dashed,
@@ -167,27 +177,15 @@ pub(super) fn figure_4(samples: &[&FigureSample<'_>]) -> anyhow::Result<Drawn> {
         .with(two.series("A, z^II − z^II(0)"))
         .with(three.series("A, z^III − z*"))
         .with(paper);
-    let mut rows = vec![
-        fit_row("A", "I", &one, 0.6),
-        fit_row("A", "II", &two, 0.6),
-        fit_row("A", "III", &three, 0.6),
-    ];
-    let upper = (FIG4_UPPER_FROM, fit_to);
-    for definition in [
-        Definition::AllBeads,
-        Definition::Settled,
-        Definition::Backbone,
-    ] {
-        let label = format!(
-            "{}, {FIG4_UPPER_FROM} ≤ h/a ≤ {fit_to}",
-            definition.numeral()
-        );
-        rows.push(fit_row(
-            "A",
-            &label,
-            &excess(samples, definition, &gaps, upper)?,
-            0.6,
-        ));
+    let mut rows = Vec::new();
+    for (from, in_label) in [(FIG4_FIT_FROM, false), (FIG4_UPPER_FROM, true)] {
+        for (numeral, e) in [("I", &one), ("II", &two), ("III", &three)] {
+            let label = match in_label {
+                false => numeral.to_string(),
+                true => format!("{numeral}, {from} ≤ h/a ≤ {fit_to}"),
+            };
+            rows.push(fit_row("A", &label, &e.fit((from, fit_to)), 0.6));
+        }
     }
     let summary = format!(
         "Fig. 4: z(h) of A, fitted on {FIG4_FIT_FROM} ≤ h/a ≤ {fit_to} sample by \
@@ -217,17 +215,18 @@ pub(super) fn figure_7_to_9(
     samples: &[&FigureSample<'_>],
 ) -> anyhow::Result<Drawn> {
     let (beta_i, beta_ii, fit_to) = paper_fit(state);
+    let range = (FIT_FROM, fit_to);
     let gaps = log_grid(1e-6, 1.0, 10);
-    let one = excess(samples, Definition::AllBeads, &gaps, (FIT_FROM, fit_to))?;
-    let two = excess(samples, Definition::Settled, &gaps, (FIT_FROM, fit_to))?;
+    let one = excess(samples, Definition::AllBeads, &gaps)?;
+    let two = excess(samples, Definition::Settled, &gaps)?;
     let figure = log_log(&format!("Fig. {number}: {state}, z(h) − B"), &[&one, &two])?
         .with(one.series(&format!("{state}, z^I − z")))
         .with(two.series(&format!("{state}, z^II − z^II(0)")))
         .with(one.slope_line(&format!("paper slope β_I = {beta_i}"), beta_i, fit_to))
         .with(two.slope_line(&format!("paper slope β_II = {beta_ii}"), beta_ii, fit_to));
     let rows = vec![
-        fit_row(&state.to_string(), "I", &one, beta_i),
-        fit_row(&state.to_string(), "II", &two, beta_ii),
+        fit_row(&state.to_string(), "I", &one.fit(range), beta_i),
+        fit_row(&state.to_string(), "II", &two.fit(range), beta_ii),
     ];
     let summary = format!(
         "Fig. {number}: z(h) of {state}, fitted on {FIT_FROM} ≤ h/a ≤ {fit_to} \
@@ -238,8 +237,8 @@ pub(super) fn figure_7_to_9(
     Ok(Drawn { figure, summary })
 }
 
-fn fit_row(state: &str, definition: &str, e: &Excess, paper_beta: f64) -> Vec<String> {
-    let (Some(beta), Some(prefactor)) = (e.beta, e.prefactor) else {
+fn fit_row(state: &str, definition: &str, fit: &Fit, paper_beta: f64) -> Vec<String> {
+    let (Some(beta), Some(prefactor)) = (fit.beta, fit.prefactor) else {
         let none = "— (no sample fitted)".to_string();
         return vec![
             state.to_string(),

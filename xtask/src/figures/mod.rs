@@ -26,7 +26,7 @@ use std::sync::OnceLock;
 
 use anyhow::bail;
 use isopack_analysis::Analysis;
-use isopack_core::{Beads, Packing};
+use isopack_core::Packing;
 use isopack_prep::State;
 use isopack_structure::{settle_rattlers, SettleParams};
 
@@ -86,20 +86,7 @@ impl<'a> FigureSample<'a> {
             SettleParams::new(self.seed),
         )?;
         let z = settled.z();
-        // The rattlers moved: their old contacts' branches no longer hold.
-        let backbone = &self.analysis.backbone.in_backbone;
-        let contacts = self
-            .packing
-            .contacts
-            .iter()
-            .filter(|c| backbone[c.i as usize] && backbone[c.j as usize])
-            .cloned()
-            .collect();
-        let packing = Packing {
-            beads: Beads::at_rest(settled.s),
-            contacts,
-            ..self.packing.clone()
-        };
+        let packing = settled.packing(self.packing, &self.analysis.backbone);
         Ok(self.settled.get_or_init(|| (packing, z)))
     }
 }

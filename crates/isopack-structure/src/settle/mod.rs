@@ -111,6 +111,21 @@ impl Settled {
         total as f64 / self.valence.len().max(1) as f64
     }
 
+    /// `packing` with its rattlers at their settled positions, at rest,
+    /// and the backbone's contacts only (the rattlers' old contacts no
+    /// longer hold; their new ones are [`Settled::contacts`]).
+    pub fn packing(&self, packing: &Packing, backbone: &Backbone) -> Packing {
+        let kept = &backbone.in_backbone;
+        Packing {
+            beads: Beads::at_rest(self.s.clone()),
+            contacts: (packing.contacts.iter())
+                .filter(|c| kept[c.i as usize] && kept[c.j as usize])
+                .cloned()
+                .collect(),
+            ..packing.clone()
+        }
+    }
+
     /// Contacts per bead under definition II when every other pair of
     /// beads closer than a(1 + `gap`) counts as a contact too: what a
     /// geometric count at a resolution of `gap` (in a, ≥ 0) would report.
@@ -130,13 +145,9 @@ impl Settled {
             .map(|&c| key(packing.contacts[c].i, packing.contacts[c].j))
             .chain(self.contacts.iter().map(|&(i, j)| key(i, j)))
             .collect();
-        let moved = Packing {
-            beads: Beads::at_rest(self.s.clone()),
-            contacts: Vec::new(),
-            ..packing.clone()
-        };
         let mut valence = self.valence.clone();
-        for pair in pairs_within(&moved, 1.0 + gap, &vec![true; packing.n()])? {
+        let settled = self.packing(packing, backbone);
+        for pair in pairs_within(&settled, 1.0 + gap, &vec![true; packing.n()])? {
             if pair.branch.length() < 1.0 + gap && !counted.contains(&key(pair.i, pair.j)) {
                 valence[pair.i as usize] += 1;
                 valence[pair.j as usize] += 1;
