@@ -10,9 +10,14 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::{Equilibrium, Md, MdError, MdParams};
 
+/// Failed placements in a row after which random sequential addition is
+/// given up (it saturates near Φ = 0.38, and slows down well before).
+const MAX_MISSES_IN_A_ROW: usize = 1_000_000;
+
 /// `n` beads at rest, placed by random sequential addition (no overlap) in
 /// a cube at solid fraction `phi`, seeded by `seed` (ChaCha8). `phi` must be
-/// loose (≲ 0.35) for the placement to finish quickly; not a gas state of
+/// loose (≲ 0.35) for the placement to finish quickly; a `phi` it cannot
+/// reach is an error, after a million misses in a row. Not a gas state of
 /// the paper (that comes from event-driven melting of a crystal).
 pub fn random_loose_packing(
     n: usize,
@@ -23,12 +28,21 @@ pub fn random_loose_packing(
     let cell = Cell::cubic_for_solid_fraction(n, 1.0, phi)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut s: Vec<DVec3> = Vec::with_capacity(n);
+    let mut misses = 0;
     while s.len() < n {
         let candidate = DVec3::new(rng.random(), rng.random(), rng.random());
         if s.iter()
             .all(|other| cell.separation(*other, candidate).length_squared() > 1.0)
         {
             s.push(candidate);
+            misses = 0;
+        } else if misses == MAX_MISSES_IN_A_ROW {
+            return Err(MdError::Packing(format!(
+                "random sequential addition stalled at {} of {n} beads: Φ = {phi} is too dense for it (≲ 0.35)",
+                s.len()
+            )));
+        } else {
+            misses += 1;
         }
     }
     Ok(in_spatial_order(Packing {

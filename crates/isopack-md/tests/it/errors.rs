@@ -160,3 +160,13 @@ fn issue_13_kick_errors_name_the_failing_bead_not_bead_0() {
         other => panic!("{other}"),
     }
 }
+
+/// Random sequential addition cannot pass Φ ≈ 0.38: asked for 0.45 it
+/// stops with an error naming Φ instead of searching forever.
+#[test]
+fn a_loose_packing_too_dense_to_place_is_an_error() {
+    let material = glass(Friction::None, 0.98);
+    let err = isopack_md::random_loose_packing(64, 0.45, 1, material).unwrap_err();
+    assert!(matches!(err, MdError::Packing(_)), "{err}");
+    assert!(err.to_string().contains("Φ = 0.45"), "{err}");
+}
