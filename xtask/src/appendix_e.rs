@@ -23,6 +23,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
+use isopack_cli::checkpoint::CheckpointArgs;
 use isopack_core::Packing;
 use isopack_md::MdParams;
 use isopack_prep::{
@@ -82,6 +83,7 @@ pub fn run(args: AppendixEArgs) -> anyhow::Result<()> {
         seed: args.run.seed,
         max_time: args.run.max_time,
         threads: args.run.threads,
+        checkpoint: &args.run.checkpoint,
         tests: args.tests,
         turns: args.turns,
     })?;
@@ -104,6 +106,8 @@ pub struct Options<'a> {
     pub max_time: f64,
     /// Tests run at once; default the machine's cores.
     pub threads: Option<usize>,
+    /// How often the compressions checkpoint.
+    pub checkpoint: &'a CheckpointArgs,
     /// Mechanisms tested per pressure.
     pub tests: usize,
     /// Longest duration of a test, in turns 2π/ω0.
@@ -176,7 +180,8 @@ struct Cached {
 /// Runs every test not yet cached and writes `DIR/appendix-e.json`,
 /// `DIR/appendix-e.md` and `DIR/figure-12.*`; returns the Markdown.
 pub fn write(options: &Options<'_>) -> anyhow::Result<String> {
-    let (pool, pipeline) = crate::reproduce::workers(options.threads, options.out)?;
+    let (pool, pipeline) =
+        crate::reproduce::workers(options.threads, options.out, options.checkpoint)?;
     let levels = levels(options.n, options.max_time)?;
     let wanted: Vec<(usize, usize)> = (0..levels.len())
         .flat_map(|l| (0..options.samples).map(move |k| (l, k)))

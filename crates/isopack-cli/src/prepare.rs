@@ -11,6 +11,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use anyhow::{bail, Context};
 use clap::Args;
 use isopack_analysis::RunProvenance;
+use isopack_cli::checkpoint::CheckpointArgs;
 use isopack_cli::slurm::{self, SlurmArgs};
 use isopack_cli::Progress;
 use isopack_core::Packing;
@@ -54,12 +55,15 @@ pub struct PrepareArgs {
     /// Time limit of each MD stage of a --state procedure, in τ.
     #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
     pub max_time: f64,
-    /// Ignore (and replace) the cached steps of these samples.
+    /// Ignore (and replace) the cached steps of these samples, and their
+    /// checkpoints.
     #[arg(long)]
     pub fresh: bool,
     /// Print the procedure as TOML (a procedure file) and stop.
     #[arg(long)]
     pub print_procedure: bool,
+    #[command(flatten)]
+    pub checkpoint: CheckpointArgs,
     #[command(flatten, next_help_heading = "SLURM")]
     pub slurm: SlurmArgs,
 }
@@ -112,7 +116,7 @@ pub fn run(args: &PrepareArgs) -> anyhow::Result<()> {
     };
     let mut seeds = args.all_seeds()?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
-    let pipeline = Pipeline::new(out.join("cache"));
+    let pipeline = args.checkpoint.apply(Pipeline::new(out.join("cache")))?;
     if let Some(k) = args.slurm.sample(seeds.len())? {
         seeds = vec![seeds[k]];
     }
@@ -196,10 +200,11 @@ fn prune_cache(
     for step in &procedure.steps {
         let key = step_key(parent, seed, step)?;
         parent = Some(key);
-        // The pipeline's file name of a step's output.
-        let path = pipeline
-            .cache_dir()
-            .join(format!("{}-{key:016x}.snap", step.name()));
+        let checkpoint = pipeline.checkpoint_path(step, key);
+        if fresh && checkpoint.exists() {
+            remove(&checkpoint)?;
+        }
+        let path = pipeline.snapshot_path(step, key);
         if !path.exists() {
             continue;
         }

@@ -109,16 +109,29 @@ impl Line {
             }
             Event::CacheDiscarded { path, error, .. } => {
                 // Always said, on a terminal too: a rebuilt step costs time.
-                let text = format!(
-                    "[{}] warning: cache file {} not used, rebuilding: {error}",
-                    self.label,
+                self.warn(&format!(
+                    "warning: cache file {} not used, rebuilding: {error}",
                     path.display()
-                );
-                match &self.bar {
-                    Some(b) => b.println(text),
-                    None => eprintln!("{text}"),
-                }
+                ));
             }
+            Event::Resumed { path, time, .. } => {
+                self.warn(&format!(
+                    "{}: resumed at t = {time:.1} τ from {}",
+                    stage.name,
+                    path.display()
+                ));
+            }
+            Event::Checkpointed {
+                path,
+                error: Some(error),
+                ..
+            } => {
+                self.warn(&format!(
+                    "warning: checkpoint {} not written, going on: {error}",
+                    path.display()
+                ));
+            }
+            Event::Checkpointed { error: None, .. } => {}
             Event::Md(o) => {
                 let (msg, log) = stage.observe(o);
                 self.say(&msg, log);
@@ -133,6 +146,15 @@ impl Line {
     pub fn finish(&self) {
         if let Some(b) = &self.bar {
             b.finish_with_message("done");
+        }
+    }
+
+    /// Says `text`, labelled, on a terminal too (above the bars).
+    fn warn(&self, text: &str) {
+        let text = format!("[{}] {text}", self.label);
+        match &self.bar {
+            Some(b) => b.println(text),
+            None => eprintln!("{text}"),
         }
     }
 

@@ -14,6 +14,15 @@ use isopack_core::Packing;
 
 use crate::IoError;
 
+/// The bytes of the file at `path`; an error names it.
+pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, IoError> {
+    fs::read(path).map_err(|source| IoError::File {
+        op: "read",
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Writes `text` to `path` atomically (temporary file in the same directory,
 /// fsync, rename). For tables and JSON results.
 pub fn write_text(path: impl AsRef<Path>, text: &str) -> Result<(), IoError> {

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use isopack_core::PackingError;
 use thiserror::Error;
 
-/// What is wrong with the bytes of a snapshot, or with the snapshot to write.
+/// What is wrong with the bytes of a snapshot (or of a checkpoint), or with
+/// the snapshot to write.
 #[derive(Debug, Error)]
 pub enum SnapshotError {
     /// Fewer bytes than the header.
@@ -19,14 +20,18 @@ pub enum SnapshotError {
         header: usize,
     },
     /// The file does not start with the isopack magic bytes.
-    #[error("bad magic bytes {found:?}: not an isopack snapshot")]
+    #[error("bad magic bytes {found:?}: not an isopack {kind}")]
     BadMagic {
+        /// What the file should be: "snapshot" or "checkpoint".
+        kind: &'static str,
         /// The first 8 bytes found.
         found: [u8; 8],
     },
     /// The file was written by a newer (or unknown) format version.
-    #[error("snapshot format version {found} is not supported (this isopack reads versions {oldest} to {newest}); upgrade isopack")]
+    #[error("{kind} format version {found} is not supported (this isopack reads versions {oldest} to {newest}); upgrade isopack")]
     UnsupportedVersion {
+        /// "snapshot" or "checkpoint".
+        kind: &'static str,
         /// Version in the file.
         found: u32,
         /// Oldest version this build reads.
@@ -52,18 +57,19 @@ pub enum SnapshotError {
         /// CRC32 of the payload read.
         computed: u32,
     },
-    /// The payload passed the checksum but does not decode as a snapshot.
-    #[error("payload does not decode as a snapshot: {0}")]
-    Decode(postcard::Error),
+    /// The payload passed the checksum but does not decode as what the
+    /// file should be ("snapshot" or "checkpoint").
+    #[error("payload does not decode as a {0}: {1}")]
+    Decode(&'static str, postcard::Error),
     /// The payload decodes but is followed by extra bytes.
-    #[error("payload has {extra} bytes after the snapshot: written by a faulty writer")]
+    #[error("payload has {extra} bytes after its end: written by a faulty writer")]
     TrailingPayload {
         /// Bytes left over.
         extra: usize,
     },
-    /// The snapshot could not be encoded.
-    #[error("snapshot could not be encoded: {0}")]
-    Encode(postcard::Error),
+    /// The snapshot (or checkpoint: the first field) could not be encoded.
+    #[error("{0} could not be encoded: {1}")]
+    Encode(&'static str, postcard::Error),
     /// The decoded (or to-be-written) packing breaks the packing contract
     /// ([`Packing::validate`](isopack_core::Packing::validate)).
     #[error("invalid packing: {0}")]
@@ -96,6 +102,14 @@ pub enum IoError {
     /// The snapshot in (or for) the file is damaged or invalid.
     #[error("snapshot `{}`: {source}", path.display())]
     Snapshot {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        source: SnapshotError,
+    },
+    /// The checkpoint in (or for) the file is damaged or cannot be encoded.
+    #[error("checkpoint `{}`: {source}", path.display())]
+    Checkpoint {
         /// The file.
         path: PathBuf,
         /// What is wrong.

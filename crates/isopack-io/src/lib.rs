@@ -16,6 +16,9 @@
 //!   packing. Writes check the same contract, so an invalid packing is
 //!   refused when written, not discovered when read back. Format 1 (which
 //!   stored a bead diameter, always 1) is still read.
+//! - [`write_checkpoint`] / [`read_checkpoint`]: the state of a run in
+//!   progress (any serde value) in the same container under the magic
+//!   `ISOPCKPT`, with the same atomic write and the same checks on read.
 //! - [`write_lammps_dump`] and [`write_lammps_contacts`] export the beads
 //!   (`ITEM: ATOMS id type x y z radius vx vy vz fx fy fz`) and the contacts
 //!   (`ITEM: ENTRIES id1 id2 nx ny nz N Tx Ty Tz`) as LAMMPS text dumps that
@@ -82,6 +85,7 @@
 //! lengths, `r = L·s`) and the contact forces of Sec. II A.
 
 mod atomic;
+mod checkpoint;
 mod dump_read;
 mod error;
 mod format;
@@ -92,6 +96,7 @@ mod v1;
 mod vtp;
 
 pub use atomic::{write_bytes, write_text};
+pub use checkpoint::{read_checkpoint, write_checkpoint};
 pub use dump_read::{contacts_path_beside, read_lammps_packing, read_units_sidecar};
 pub use dump_read::{ColumnRef, ContactColumns, ContactField, DumpError, DumpInput, DumpProblem};
 pub use error::{IoError, SnapshotError};

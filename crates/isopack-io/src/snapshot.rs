@@ -1,14 +1,13 @@
 //! The snapshot: a packing and how it was made.
 
-use std::fs;
 use std::path::Path;
 
 use isopack_core::Packing;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use crate::atomic::write_atomic;
-use crate::format::{frame, unframe};
+use crate::atomic::{read_file, write_atomic};
+use crate::format::{frame, unframe, SNAPSHOT};
 use crate::v1::SnapshotV1;
 use crate::{IoError, SnapshotError};
 
@@ -103,8 +102,9 @@ fn canonical(value: Value) -> Value {
 pub fn encode_snapshot(snapshot: &Snapshot) -> Result<Vec<u8>, SnapshotError> {
     snapshot.packing.validate()?;
     snapshot.provenance.parameters_json()?;
-    let payload = postcard::to_stdvec(snapshot).map_err(SnapshotError::Encode)?;
-    Ok(frame(&payload))
+    let payload =
+        postcard::to_stdvec(snapshot).map_err(|e| SnapshotError::Encode("snapshot", e))?;
+    Ok(frame(&SNAPSHOT, &payload))
 }
 
 /// Decodes the bytes of a snapshot file, checking header, checksum, the
@@ -113,10 +113,10 @@ pub fn encode_snapshot(snapshot: &Snapshot) -> Result<Vec<u8>, SnapshotError> {
 /// were not tied to the positions, against what it promised
 /// ([`Packing::validate_records`], diameter 1).
 pub fn decode_snapshot(bytes: &[u8]) -> Result<Snapshot, SnapshotError> {
-    let snapshot = match unframe(bytes)? {
-        (1, payload) => take_all::<SnapshotV1>(payload)?.upgrade()?,
+    let snapshot = match unframe(&SNAPSHOT, bytes)? {
+        (1, payload) => take_all::<SnapshotV1>("snapshot", payload)?.upgrade()?,
         (_, payload) => {
-            let snapshot: Snapshot = take_all(payload)?;
+            let snapshot: Snapshot = take_all("snapshot", payload)?;
             snapshot.packing.validate()?;
             snapshot
         }
@@ -126,8 +126,12 @@ pub fn decode_snapshot(bytes: &[u8]) -> Result<Snapshot, SnapshotError> {
 }
 
 /// The postcard value that is the whole of `payload`.
-fn take_all<'a, T: Deserialize<'a>>(payload: &'a [u8]) -> Result<T, SnapshotError> {
-    let (value, rest) = postcard::take_from_bytes(payload).map_err(SnapshotError::Decode)?;
+pub(crate) fn take_all<'a, T: Deserialize<'a>>(
+    kind: &'static str,
+    payload: &'a [u8],
+) -> Result<T, SnapshotError> {
+    let (value, rest) =
+        postcard::take_from_bytes(payload).map_err(|e| SnapshotError::Decode(kind, e))?;
     if !rest.is_empty() {
         return Err(SnapshotError::TrailingPayload { extra: rest.len() });
     }
@@ -148,11 +152,7 @@ pub fn write_snapshot(path: impl AsRef<Path>, snapshot: &Snapshot) -> Result<(),
 /// Reads and checks the snapshot at `path`.
 pub fn read_snapshot(path: impl AsRef<Path>) -> Result<Snapshot, IoError> {
     let path = path.as_ref();
-    let bytes = fs::read(path).map_err(|source| IoError::File {
-        op: "read",
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = read_file(path)?;
     decode_snapshot(&bytes).map_err(|source| IoError::Snapshot {
         path: path.to_path_buf(),
         source,

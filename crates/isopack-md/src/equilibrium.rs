@@ -174,7 +174,7 @@ pub struct RunReport {
 
 /// Watches a run for kinetic energy that the dynamics no longer removes
 /// ([`Equilibrium::stall_window`]).
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Stall {
     /// Time and kinetic energy per bead when the current window opened.
     since: Option<(f64, f64)>,

@@ -16,6 +16,9 @@ pub enum MdError {
     /// The packing is not usable as given.
     #[error("invalid packing: {0}")]
     Packing(String),
+    /// A checkpoint that cannot resume a run (its parts disagree).
+    #[error("unusable checkpoint: {0}")]
+    Checkpoint(String),
     /// A bead index given in the parameters does not exist.
     #[error("`{field}` names bead {bead}, but the packing has {n} beads")]
     BeadIndex {

@@ -63,6 +63,15 @@
 //! Sums are taken over fixed chunks in chunk order, so a thread count
 //! repeats its own bits; one thread runs the serial code.
 //!
+//! Checkpoints: [`Md::run_checkpointed`] shows its caller the run
+//! [`Paused`] at every check, whose [`Checkpoint`] (serde) holds the whole
+//! state: positions, velocities, spins, cell and cell rate, contact slots
+//! in their order, the list's build positions, and where the run started
+//! and its stall watch. [`Md::resume`] rebuilds the engine from it (the
+//! list rebuilt from its build positions gives the same pairs in the same
+//! order) and the run goes on bit for bit as if it had not stopped, on the
+//! same thread count; a checkpoint whose parts disagree is an error.
+//!
 //! Seeded packings for tests and benchmarks (`random_loose_packing`,
 //! `compressed_random_packing`, `dense_frictional_workload`, and
 //! `dense_frictional_workload_at` / `tiled_packing` for large n) are behind
@@ -113,7 +122,7 @@ mod stress;
 #[cfg(feature = "workloads")]
 mod workload;
 
-pub use engine::Md;
+pub use engine::{Checkpoint, Md, Paused, RunProgress};
 pub use equilibrium::{Equilibrium, EquilibriumState, Observation, RunOutcome, RunReport};
 pub use error::MdError;
 pub use params::{

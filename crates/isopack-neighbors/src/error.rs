@@ -10,7 +10,7 @@ pub enum NeighborError {
     /// `cutoff` or `skin` is not finite and strictly positive.
     #[error("invalid neighbour-list parameter `{field}` = {value}: must be finite and > 0")]
     InvalidParameter {
-        /// `"cutoff"` or `"skin"`.
+        /// `"cutoff"`, `"skin"` or `"origin lengths"`.
         field: &'static str,
         /// The rejected value.
         value: f64,

@@ -55,4 +55,4 @@ mod verlet;
 pub use error::NeighborError;
 pub use order::{in_spatial_order, invert_permutation, permute, spatial_order};
 pub use pair::NeighborPair;
-pub use verlet::VerletList;
+pub use verlet::{ListOrigin, VerletList};

@@ -4,6 +4,7 @@
 use glam::DVec3;
 use isopack_core::Cell;
 use isopack_simd::Simd;
+use serde::{Deserialize, Serialize};
 
 use rayon::prelude::*;
 
@@ -15,6 +16,19 @@ use crate::{NeighborError, NeighborPair};
 /// (cutoff + skin + largest box length): covers the rounding of positions of
 /// order L and of the distances the build compared.
 const ROUNDING_ALLOWANCE: f64 = 1e-12;
+
+/// What rebuilds a list as it was ([`VerletList::origin`]): the positions
+/// (fractional, as passed to the build) and box lengths of its last build,
+/// and the number of builds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ListOrigin {
+    /// Fractional positions at the last build.
+    pub reference: Vec<DVec3>,
+    /// Box lengths at the last build, in bead diameters.
+    pub lengths: DVec3,
+    /// Builds since the list was created.
+    pub builds: u64,
+}
 
 /// A Verlet half list with skin δ in a periodic rectangular box whose lengths
 /// may change between builds.
@@ -289,6 +303,31 @@ impl VerletList {
     /// Skin δ (bead diameters).
     pub fn skin(&self) -> f64 {
         self.skin
+    }
+
+    /// The positions and box lengths of the last build and the build
+    /// count: with [`rebuild_from`](Self::rebuild_from), what a checkpoint
+    /// keeps of the list. `None` before the first build.
+    pub fn origin(&self) -> Option<ListOrigin> {
+        self.built.then(|| ListOrigin {
+            reference: self.reference.clone(),
+            lengths: self.reference_lengths,
+            builds: self.builds,
+        })
+    }
+
+    /// Rebuilds the list exactly as it was when `origin` was taken: the
+    /// build is a function of positions and box (rows in search order), so
+    /// the same pairs come back in the same order, and the build count is
+    /// restored. Errors as [`build`](Self::build) does.
+    pub fn rebuild_from(&mut self, origin: &ListOrigin) -> Result<(), NeighborError> {
+        let cell = Cell::new(origin.lengths).map_err(|_| NeighborError::InvalidParameter {
+            field: "origin lengths",
+            value: origin.lengths.min_element(),
+        })?;
+        self.build(&cell, &origin.reference)?;
+        self.builds = origin.builds;
+        Ok(())
     }
 
     /// Number of successful builds since creation (for rebuild statistics).

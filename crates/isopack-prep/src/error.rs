@@ -48,7 +48,16 @@ pub enum PrepError {
         /// other variants should not pay for its size).
         source: Box<isopack_io::IoError>,
     },
-    /// A cache file holds the output of another step than its name says.
+    /// A checkpoint records another run than the step it is named after
+    /// (other parameters or bead count), or one the engine cannot resume.
+    #[error("checkpoint {path} is not one of this step: {problem}")]
+    StaleCheckpoint {
+        /// The file.
+        path: PathBuf,
+        /// How it differs from the step.
+        problem: String,
+    },
+    /// A cache file records another step than the one whose key names it.
     #[error("cache file {path} records step key {key}, not the key it is named after")]
     CacheRecord {
         /// The file.

@@ -8,7 +8,10 @@
 //! seed and its input packing; [`Pipeline::run`] names each step's output by
 //! a hash of that whole chain and keeps it in a cache directory as a
 //! snapshot, so a pipeline that is stopped resumes from the last finished
-//! step and a finished step is never redone.
+//! step and a finished step is never redone. A compression also saves a
+//! checkpoint of its run beside them every few minutes
+//! ([`Pipeline::checkpoint_every`]), so a step stopped in the middle goes
+//! on from its last checkpoint, with the bits of a run that never stopped.
 //!
 //! States ([`State`]), with κ of eq. 21 and the inertia-number cap of
 //! eq. 23:
@@ -52,7 +55,8 @@
 //!
 //! What it does not: no analysis of the packings (isopack-structure), no
 //! printing. Files are touched only through isopack-io, in the cache
-//! directory. A step interrupted in the middle is redone from its start.
+//! directory. The event-driven steps (melting, LS growth, mixing) are not
+//! checkpointed: interrupted, they are redone from their start.
 
 mod cache;
 mod error;
@@ -74,7 +78,8 @@ pub use mechanism::{
 };
 pub use outcome::{Collisions, LsInterval, StepOutcome};
 pub use procedure::{Procedure, Quench, Step};
-pub use run::{Event, Pipeline, StepRecord};
+pub use run::{Event, Pipeline, StepRecord, CHECKPOINT_EVERY};
 pub use state::State;
+pub use steps::checkpoint_time;
 pub use transform::{dilate, in_pressure_units, lower_friction};
 pub use variants::DVariant;

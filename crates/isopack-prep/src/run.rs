@@ -1,20 +1,27 @@
 //! The pipeline: runs a procedure step by step, each result cached under
-//! its key, every finished step read back instead of redone.
+//! its key, every finished step read back instead of redone, and a long MD
+//! step checkpointed as it runs, so that a stopped run resumes within it.
 
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use isopack_core::Packing;
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
 use isopack_md::Observation;
 use serde::{Deserialize, Serialize};
 
-use crate::steps::run_step;
+use crate::steps::{run_step, Partial};
 use crate::{step_key, PrepError, Procedure, Step, StepOutcome};
 
-/// Runs procedures and keeps every finished step's packing in `cache_dir`.
+/// Wall time between two checkpoints of an MD step, by default.
+pub const CHECKPOINT_EVERY: Duration = Duration::from_secs(300);
+
+/// Runs procedures and keeps every finished step's packing in `cache_dir`,
+/// and the checkpoints of the MD step in progress beside them.
 #[derive(Debug, Clone)]
 pub struct Pipeline {
     cache_dir: PathBuf,
+    checkpoint_every: Duration,
 }
 
 /// Progress of a pipeline, for progress bars and logs.
@@ -32,9 +39,10 @@ pub enum Event<'a> {
         /// True when the result is already in the cache.
         cached: bool,
     },
-    /// The cache file of step `index` exists but cannot be used (damaged,
-    /// unreadable, or recording another step): it is ignored and the step is
-    /// run again, and the new result replaces it.
+    /// The cache file of step `index`, or its checkpoint, exists but cannot
+    /// be used (damaged, unreadable, or recording another step): it is
+    /// ignored and the step is run again (from its start), and the new
+    /// result replaces it.
     CacheDiscarded {
         /// Index in the procedure.
         index: usize,
@@ -45,6 +53,28 @@ pub enum Event<'a> {
     },
     /// A periodic observation of an MD stage.
     Md(&'a Observation),
+    /// Step `index` goes on from its checkpoint at `path`, taken at `time`
+    /// (τ) into the step.
+    Resumed {
+        /// Index in the procedure.
+        index: usize,
+        /// The checkpoint.
+        path: &'a Path,
+        /// MD time of the checkpoint, in τ.
+        time: f64,
+    },
+    /// Step `index` saved its state at `time` (τ) to `path`; `error` when
+    /// it could not (the step goes on, and tries again later).
+    Checkpointed {
+        /// Index in the procedure.
+        index: usize,
+        /// The checkpoint.
+        path: &'a Path,
+        /// MD time of the checkpoint, in τ.
+        time: f64,
+        /// Why the checkpoint could not be written, if it could not.
+        error: Option<&'a PrepError>,
+    },
     /// Step `index` has finished and its result is stored.
     StepFinished {
         /// Index in the procedure.
@@ -67,16 +97,37 @@ pub struct StepRecord {
 }
 
 impl Pipeline {
-    /// A pipeline caching into `cache_dir` (created on first write).
+    /// A pipeline caching into `cache_dir` (created on first write), with
+    /// a checkpoint of each MD step every [`CHECKPOINT_EVERY`].
     pub fn new(cache_dir: impl Into<PathBuf>) -> Self {
         Pipeline {
             cache_dir: cache_dir.into(),
+            checkpoint_every: CHECKPOINT_EVERY,
         }
+    }
+
+    /// Checkpoints each MD step after every `every` of wall time (at the
+    /// step's next check; zero: at every check). When a checkpoint is taken
+    /// does not change the results: a resumed step gives the bits of one
+    /// that never stopped.
+    pub fn checkpoint_every(mut self, every: Duration) -> Self {
+        self.checkpoint_every = every;
+        self
     }
 
     /// The cache directory.
     pub fn cache_dir(&self) -> &Path {
         &self.cache_dir
+    }
+
+    /// The cache file of `step`'s output under its key.
+    pub fn snapshot_path(&self, step: &Step, key: u64) -> PathBuf {
+        (self.cache_dir).join(format!("{}-{key:016x}.snap", step.name()))
+    }
+
+    /// The checkpoint of `step` in progress under its key.
+    pub fn checkpoint_path(&self, step: &Step, key: u64) -> PathBuf {
+        (self.cache_dir).join(format!("{}-{key:016x}.partial", step.name()))
     }
 
     /// Runs `procedure` for the sample with `seed`, reusing every step already
@@ -107,10 +158,13 @@ impl Pipeline {
         for (index, step) in procedure.steps.iter().enumerate() {
             check_shape(procedure, index, step, packing.is_some())?;
             let key = step_key(parent, seed, step)?;
-            let path = self
-                .cache_dir
-                .join(format!("{}-{key:016x}.snap", step.name()));
+            let path = self.snapshot_path(step, key);
             let key_hex = format!("{key:016x}");
+            let partial = Partial {
+                index,
+                path: self.checkpoint_path(step, key),
+                every: self.checkpoint_every,
+            };
             let cached = path
                 .exists()
                 .then(|| read_cached(&path, &key_hex))
@@ -133,7 +187,7 @@ impl Pipeline {
             let (out, record) = if let Some(found) = cached {
                 found
             } else {
-                let (out, outcome) = run_step(step, seed, packing.take(), events)?;
+                let (out, outcome) = run_step(step, seed, packing.take(), &partial, events)?;
                 let record = StepRecord {
                     step: step.clone(),
                     key: key_hex,
@@ -155,6 +209,9 @@ impl Pipeline {
                     provenance,
                 };
                 write_snapshot(&path, &snapshot).map_err(|e| cache_error(&path, e))?;
+                // The finished step supersedes its checkpoint; one left
+                // behind (a failed removal) is never read again.
+                let _ = std::fs::remove_file(&partial.path);
                 (snapshot.packing, record)
             };
             events(Event::StepFinished {

@@ -3,8 +3,16 @@
 
 use isopack_core::{fcc_edge_cells, Beads, Friction, Material, Packing, ParamError};
 use isopack_ed::{EdError, EdState, HardSpheres, LsParams, MeltParams, Thermal};
-use isopack_md::{CellControl, Equilibrium, Md, MdParams, RunOutcome, StressControl};
+use std::cell::{Cell, RefCell};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use isopack_io::{read_checkpoint, write_checkpoint};
+use isopack_md::{
+    CellControl, Checkpoint, Equilibrium, Md, MdParams, RunOutcome, RunProgress, StressControl,
+};
 use isopack_neighbors::in_spatial_order;
+use serde::{Deserialize, Serialize};
 
 use crate::outcome::{Collisions, LsInterval};
 use crate::variants::check_melt_factor;
@@ -24,12 +32,31 @@ const LS_START_DIAMETER: f64 = 1.0 - 1e-9;
 const LS_SEED_SALT: u64 = 0x4c53_5f67_726f_7774;
 const MIX_SEED_SALT: u64 = 0x4d49_585f_7374_6167;
 
+/// Where an MD step keeps its checkpoint, and how often it saves it.
+pub(crate) struct Partial {
+    /// Index of the step in its procedure.
+    pub index: usize,
+    pub path: PathBuf,
+    /// Wall time between two checkpoints.
+    pub every: Duration,
+}
+
+/// The checkpoint of a compression: the engine's and what the step itself
+/// has gathered so far.
+#[derive(Serialize, Deserialize)]
+struct CompressCheckpoint {
+    md: Checkpoint,
+    /// Largest elastic pressure seen at the checks so far.
+    peak_pressure: f64,
+}
+
 /// Runs `step` on `input` (checked beforehand to be present exactly when the
-/// step needs one).
+/// step needs one); an MD step checkpoints into `partial`.
 pub(crate) fn run_step(
     step: &Step,
     seed: u64,
     input: Option<Packing>,
+    partial: &Partial,
     events: &mut dyn FnMut(Event<'_>),
 ) -> Result<(Packing, StepOutcome), PrepError> {
     match (step, input) {
@@ -58,7 +85,7 @@ pub(crate) fn run_step(
                 cell_mass_per_bead: *cell_mass_per_bead,
                 quench: *quench,
             };
-            compress(input, *material, &dynamics, events)
+            compress(input, *material, &dynamics, partial, events)
         }
         (
             Step::LsCompress {
@@ -180,10 +207,13 @@ pub(crate) fn compress_params(
 /// Stress-controlled MD at P = 1, in the units of `material`'s pressure,
 /// from rest until equilibrium or `max_time`; records the largest elastic
 /// pressure seen at the checks (an overshoot of P while the packing jams).
+/// Goes on from the checkpoint in `partial` when there is a usable one, and
+/// saves one there every `partial.every`.
 fn compress(
     input: Packing,
     material: Material,
     dynamics: &Dynamics,
+    partial: &Partial,
     events: &mut dyn FnMut(Event<'_>),
 ) -> Result<(Packing, StepOutcome), PrepError> {
     let md_error = |source| PrepError::Md {
@@ -196,16 +226,53 @@ fn compress(
         dynamics.max_inertia_number,
         dynamics.cell_mass_per_bead,
     );
-    let mut md = Md::new(in_pressure_units(&input, material), params).map_err(md_error)?;
-    md.zero_velocities();
-    let mut peak_pressure = f64::NEG_INFINITY;
+    let (mut md, progress, peak) = match resumed(partial, &params, input.n(), events) {
+        Some((md, progress, peak)) => (md, Some(progress), peak),
+        None => {
+            let mut md = Md::new(in_pressure_units(&input, material), params).map_err(md_error)?;
+            md.zero_velocities();
+            (md, None, f64::NEG_INFINITY)
+        }
+    };
+    let peak_pressure = Cell::new(peak);
+    let events = RefCell::new(events);
+    let mut saved = Instant::now();
     let report = md
-        .run(&dynamics.equilibrium(), dynamics.max_time, &mut |obs| {
-            peak_pressure = peak_pressure.max(obs.pressure_elastic);
-            events(Event::Md(obs))
-        })
+        .run_checkpointed(
+            &dynamics.equilibrium(),
+            dynamics.max_time,
+            progress,
+            &mut |obs| {
+                peak_pressure.set(peak_pressure.get().max(obs.pressure_elastic));
+                (events.borrow_mut())(Event::Md(obs))
+            },
+            &mut |paused| {
+                if saved.elapsed() < partial.every {
+                    return;
+                }
+                let state = CompressCheckpoint {
+                    md: paused.checkpoint(),
+                    peak_pressure: peak_pressure.get(),
+                };
+                let error =
+                    write_checkpoint(&partial.path, &state)
+                        .err()
+                        .map(|e| PrepError::Cache {
+                            path: partial.path.clone(),
+                            source: Box::new(e),
+                        });
+                (events.borrow_mut())(Event::Checkpointed {
+                    index: partial.index,
+                    path: &partial.path,
+                    time: paused.time(),
+                    error: error.as_ref(),
+                });
+                saved = Instant::now();
+            },
+        )
         .map_err(md_error)?;
     let state = report.last.state;
+    let peak_pressure = peak_pressure.get();
     let outcome = StepOutcome::Md {
         equilibrium: report.outcome == RunOutcome::Equilibrium,
         duration: report.duration,
@@ -217,6 +284,69 @@ fn compress(
         peak_pressure: peak_pressure.is_finite().then_some(peak_pressure),
     };
     Ok((md.packing(), outcome))
+}
+
+/// The MD time, in τ, at which the compression checkpoint at `path` was
+/// taken, after reading and checking it whole (header, checksum, content).
+pub fn checkpoint_time(path: &Path) -> Result<f64, PrepError> {
+    let state = read_checkpoint::<CompressCheckpoint>(path).map_err(|e| PrepError::Cache {
+        path: path.to_path_buf(),
+        source: Box::new(e),
+    })?;
+    Ok(state.md.time())
+}
+
+/// The engine, run progress and peak pressure of the checkpoint in
+/// `partial`, if there is one and it belongs to this compression (`params`,
+/// `n` beads); one that does not, or cannot be read, is reported as
+/// discarded and the step starts afresh.
+fn resumed(
+    partial: &Partial,
+    params: &MdParams,
+    n: usize,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Option<(Md, RunProgress, f64)> {
+    if !partial.path.exists() {
+        return None;
+    }
+    let stale = |problem: String| PrepError::StaleCheckpoint {
+        path: partial.path.clone(),
+        problem,
+    };
+    let read = read_checkpoint::<CompressCheckpoint>(&partial.path)
+        .map_err(|e| PrepError::Cache {
+            path: partial.path.clone(),
+            source: Box::new(e),
+        })
+        .and_then(|state| {
+            if state.md.params() != params || state.md.n() != n {
+                return Err(stale(format!(
+                    "its MD parameters or bead count ({}) differ",
+                    state.md.n()
+                )));
+            }
+            let time = state.md.time();
+            let (md, progress) = Md::resume(state.md).map_err(|e| stale(e.to_string()))?;
+            Ok((md, progress, state.peak_pressure, time))
+        });
+    match read {
+        Ok((md, progress, peak, time)) => {
+            events(Event::Resumed {
+                index: partial.index,
+                path: &partial.path,
+                time,
+            });
+            Some((md, progress, peak))
+        }
+        Err(error) => {
+            events(Event::CacheDiscarded {
+                index: partial.index,
+                path: &partial.path,
+                error: &error,
+            });
+            None
+        }
+    }
 }
 
 /// Maxwell velocities → LS growth to `target` → rescaled to a = 1, at rest

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use isopack_analysis::{analyse, Analysis, AnalysisParams, RunProvenance};
+use isopack_cli::checkpoint::CheckpointArgs;
 use isopack_core::Packing;
 use isopack_prep::{Pipeline, Procedure, State, StepRecord};
 use rayon::prelude::*;
@@ -102,7 +103,7 @@ pub fn build(
     provenance: &RunProvenance,
 ) -> anyhow::Result<Ensemble> {
     let run = &args.run;
-    let (pool, pipeline) = workers(run.threads, &run.out)?;
+    let (pool, pipeline) = workers(run.threads, &run.out, &run.checkpoint)?;
     let recipe = Recipe::of(args, n);
     // Refuse a bad C parameter before hours of A are spent.
     if states.contains(&State::C) {
@@ -220,10 +221,12 @@ fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::R
 }
 
 /// The sample thread pool (`threads`, default the machine's cores) and the
-/// pipeline on `out/cache`, `out` created: what every reproduction sets up.
+/// pipeline on `out/cache` checkpointing as `checkpoint` says, `out`
+/// created: what every reproduction sets up.
 pub fn workers(
     threads: Option<usize>,
     out: &Path,
+    checkpoint: &CheckpointArgs,
 ) -> anyhow::Result<(rayon::ThreadPool, Pipeline)> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
@@ -232,7 +235,7 @@ pub fn workers(
         .build()
         .context("building the sample thread pool")?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    Ok((pool, Pipeline::new(out.join("cache"))))
+    Ok((pool, checkpoint.apply(Pipeline::new(out.join("cache")))?))
 }
 
 /// A finished sample's packing, its analysis and how its steps ended.

@@ -43,6 +43,8 @@ pub fn reproduce_samples(out: &Path, threads: usize, samples: usize) -> Command 
         .args(["--max-time", &env_or("ISOPACK_FAULTS_MAX_TIME", "20")])
         .args(["--threads", &threads.to_string(), "--out"])
         .arg(out)
+        // A checkpoint at every check: kills land between checkpoints.
+        .args(["--checkpoint-every", "0"])
         .env("RUST_BACKTRACE", "0");
     cmd
 }
@@ -187,7 +189,16 @@ pub fn assert_same_files(
 /// partial file may pass for a finished step.
 pub fn assert_cache_whole(dir: &Path, what: &str) {
     for path in visible_files(&dir.join("cache")) {
-        if let Err(e) = isopack_io::read_snapshot(&path) {
+        let whole = if path.extension().is_some_and(|e| e == "partial") {
+            isopack_prep::checkpoint_time(&path)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        } else {
+            isopack_io::read_snapshot(&path)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        };
+        if let Err(e) = whole {
             panic!("{what}: cache file is not whole: {e}");
         }
     }

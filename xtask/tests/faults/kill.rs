@@ -1,9 +1,11 @@
 //! SIGKILL anywhere: ten runs, each in a fresh folder, killed at a seeded
 //! random moment of the reference run's wall time or while the k-th
-//! temporary file of an atomic write exists (a snapshot of the step cache
-//! or a dump, table or JSON output), then restarted to the end. After each
-//! kill every visible cache file must read back; after each restart the
-//! folder must equal the reference, byte for byte.
+//! temporary file of an atomic write exists (a snapshot of the step cache,
+//! a checkpoint, or a dump, table or JSON output), then restarted to the
+//! end. After each kill every visible cache file (checkpoints included)
+//! must read back; after each restart the folder must equal the reference,
+//! byte for byte. Some kills must land in a compression after its first
+//! checkpoint, so that some restarts go on from a checkpoint.
 
 use std::path::Path;
 use std::process::Child;
@@ -39,6 +41,14 @@ fn temporaries(dir: &Path) -> Vec<String> {
             name.contains(".tmp-").then_some(name)
         })
         .collect()
+}
+
+/// Whether the cache of `dir` holds a checkpoint of a step in progress.
+fn has_checkpoint(dir: &Path) -> bool {
+    std::fs::read_dir(dir.join("cache"))
+        .into_iter()
+        .flatten()
+        .any(|e| e.is_ok_and(|e| e.path().extension().is_some_and(|x| x == "partial")))
 }
 
 /// Polls `child` until `moment` and kills it with SIGKILL.
@@ -79,7 +89,7 @@ fn kill_at(child: &mut Child, dir: &Path, moment: Moment) -> Kill {
 fn sigkill_at_ten_moments_then_restart_gives_the_reference_bits() {
     let wall = reference().wall;
     let mut rng = SplitMix(19);
-    let (mut killed, mut during_write) = (0, 0);
+    let (mut killed, mut during_write, mut mid_step) = (0, 0, 0);
     for trial in 0..10 {
         let moment = if trial % 3 == 2 {
             Moment::Write((rng.unit() * 20.0) as usize)
@@ -97,12 +107,18 @@ fn sigkill_at_ten_moments_then_restart_gives_the_reference_bits() {
         during_write += usize::from(kill.during_write);
         let what = format!("trial {trial} ({moment:?})");
         assert_cache_whole(&dir, &what);
+        mid_step += usize::from(has_checkpoint(&dir));
         succeed(&mut reproduce(&dir));
         assert_same_as_reference(&dir, &what);
         let _ = std::fs::remove_dir_all(&dir);
     }
     eprintln!(
-        "kill: 10 trials, {killed} killed ({during_write} during a write), all restarts identical"
+        "kill: 10 trials, {killed} killed ({during_write} during a write, {mid_step} \
+         resumed from a checkpoint), all restarts identical"
+    );
+    assert!(
+        mid_step > 0,
+        "no kill left a checkpoint: resumption untested"
     );
     assert!(
         killed >= 8,

@@ -12,6 +12,7 @@ use isopack_neighbors::NeighborPair;
 use isopack_simd::Avx512;
 use isopack_simd::{Portable, Simd};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 #[cfg(target_arch = "x86_64")]
 use super::simd;
@@ -35,7 +36,7 @@ pub(crate) struct BeadView<'a> {
 }
 
 /// Forces and torques accumulated by one chunk of pairs.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub(crate) struct Accumulator {
     pub force: Vec<DVec3>,
     pub torque: Vec<DVec3>,

@@ -20,6 +20,7 @@ use isopack_core::ContactRecord;
 use isopack_neighbors::NeighborPair;
 use isopack_simd::Simd;
 use rayon::ThreadPool;
+use serde::{Deserialize, Serialize};
 
 pub(crate) use forces::BeadView;
 use forces::{evaluate_contacts, reduce_chunks, Accumulator};
@@ -38,7 +39,7 @@ pub(crate) struct Totals {
 
 /// Contact slots, histories and force accumulators of the whole list, cut
 /// into chunks (one per thread of the contact loop).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct ContactLoop {
     store: ContactStore,
     /// One accumulator per chunk; after each evaluation the first holds the
@@ -126,6 +127,23 @@ impl ContactLoop {
     /// The beads of the deepest contact (for the error that reports it).
     pub fn deepest_pair(&self) -> (u32, u32) {
         self.store.deepest_pair()
+    }
+
+    /// Why this cannot be the contact state of the list `pairs` over `n`
+    /// beads in `chunks` chunks (a checkpoint whose parts disagree), if it
+    /// cannot.
+    pub fn misfit(&self, pairs: &[NeighborPair], n: usize, chunks: usize) -> Option<String> {
+        if self.acc.len() != chunks.max(1) || self.store.chunks.len() != self.acc.len() {
+            return Some(format!("not cut into {chunks} chunks"));
+        }
+        if self
+            .acc
+            .iter()
+            .any(|a| a.force.len() != n || a.torque.len() != n)
+        {
+            return Some(format!("forces not given for {n} beads"));
+        }
+        self.store.misfit(pairs, n)
     }
 
     /// Heap memory held, in bytes.

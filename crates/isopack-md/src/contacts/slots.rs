@@ -16,6 +16,7 @@ use isopack_core::ContactRecord;
 
 use isopack_neighbors::NeighborPair;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// History of a pair that is not in contact.
 pub(super) const NO_CONTACT: ContactHistory = ContactHistory {
@@ -28,7 +29,7 @@ pub(super) const NO_CONTACT: ContactHistory = ContactHistory {
 type Column = Vec<f64>;
 
 /// Pairs of beads as columns: beads i < j and the image of j seen from i.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub(super) struct PairColumns {
     pub(super) i: Vec<u32>,
     pub(super) j: Vec<u32>,
@@ -76,7 +77,7 @@ impl PairColumns {
 const FAR: i8 = i8::MAX;
 
 /// The pairs of one chunk of the list and their contact slots.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub(super) struct Contacts {
     /// The listed pairs.
     pub(super) pairs: PairColumns,
@@ -94,6 +95,7 @@ pub(super) struct Contacts {
     pub(super) slots: PairColumns,
     /// Histories, slot s in lane s % LANES of block s / LANES (the lanes
     /// past the last slot are scratch).
+    #[serde(with = "history_blocks")]
     pub(super) history: Vec<HistoryLanes<LANES>>,
     /// Elastic (Hertz) normal force N, in a²P.
     elastic_normal: Column,
@@ -125,6 +127,43 @@ impl Contacts {
     /// The slot index meaning "none".
     pub(super) fn unslotted(&self) -> u32 {
         u32::MAX
+    }
+
+    /// Why the chunk cannot be the state of its list `pairs` over `n`
+    /// beads, if it cannot.
+    fn misfit(&self, pairs: &[NeighborPair], n: usize) -> Option<String> {
+        let same = |k: usize, p: &NeighborPair| {
+            (self.pairs.i[k], self.pairs.j[k], self.pairs.image_of(k)) == (p.i, p.j, p.image)
+        };
+        let slots = self.len();
+        let columns = [
+            self.pairs.len(),
+            self.slot.len(),
+            self.pairs.j.len(),
+            self.pairs.image.iter().map(Vec::len).min().unwrap_or(0),
+        ];
+        if columns.iter().any(|&len| len != pairs.len()) {
+            Some("columns of unequal lengths".into())
+        } else if !pairs.iter().enumerate().all(|(k, p)| same(k, p)) {
+            Some("pairs differ from the list's".into())
+        } else if (self.slot.iter()).any(|&s| s != self.unslotted() && s as usize >= slots) {
+            Some("a pair names a slot that does not exist".into())
+        } else if slots > self.history.len() * LANES
+            || [&self.elastic_normal, &self.total_normal].map(Vec::len) != [slots; 2]
+            || (self.slots.i.iter().chain(&self.slots.j)).any(|&b| b as usize >= n)
+        {
+            Some("slot columns do not fit the slots".into())
+        } else if self.candidates.len() != self.candidate_pair.len()
+            || self.new.len() != self.candidates.len() + 1
+            || self
+                .candidate_pair
+                .iter()
+                .any(|&k| k as usize >= pairs.len())
+        {
+            Some("candidate columns do not fit the pairs".into())
+        } else {
+            None
+        }
     }
 
     fn heap_bytes(&self) -> usize {
@@ -284,12 +323,15 @@ impl AllowedPairs {
 
 /// Contact data of the whole list: one [`Contacts`] per chunk of the contact
 /// loop (consecutive runs of pairs), and the scratch of a rebuild.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub(super) struct ContactStore {
     pub(super) chunks: Vec<Contacts>,
     /// Histories of touching pairs, kept across a rebuild.
+    #[serde(skip)]
     carry: Vec<(u32, u32, ContactHistory)>,
-    /// The pairs that may get a slot.
+    /// The pairs that may get a slot (set from the parameters, not kept
+    /// by a checkpoint).
+    #[serde(skip)]
     pub(super) allowed: AllowedPairs,
 }
 
@@ -317,6 +359,24 @@ impl ContactStore {
             }
         }
         (deepest.0, deepest.1)
+    }
+
+    /// Why the store cannot be the state of the list `pairs` over `n`
+    /// beads (a checkpoint whose parts disagree), if it cannot.
+    pub(super) fn misfit(&self, pairs: &[NeighborPair], n: usize) -> Option<String> {
+        let listed: usize = self.chunks.iter().map(Contacts::pairs).sum();
+        if listed != pairs.len() {
+            return Some(format!("{listed} contact pairs for {} listed", pairs.len()));
+        }
+        let mut start = 0;
+        for (c, chunk) in self.chunks.iter().enumerate() {
+            let own = &pairs[start..start + chunk.pairs()];
+            start += own.len();
+            if let Some(problem) = chunk.misfit(own, n) {
+                return Some(format!("chunk {c}: {problem}"));
+            }
+        }
+        None
     }
 
     /// Keeps the histories of the touching pairs before the list is rebuilt.
@@ -390,6 +450,40 @@ fn each_chunk(chunks: &mut [Contacts], f: impl Fn(usize, &mut Contacts) + Sync) 
             .par_iter_mut()
             .enumerate()
             .for_each(|(c, contacts)| f(c, contacts)),
+    }
+}
+
+/// Serde of the history blocks (for checkpoints): a block as its three
+/// arrays, which serde knows at the concrete width [`LANES`].
+mod history_blocks {
+    use isopack_contact::{HistoryLanes, LANES};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    type Block = ([[f64; LANES]; 3], [[f64; LANES]; 3], [f64; LANES]);
+
+    pub(super) fn serialize<S: Serializer>(
+        blocks: &[HistoryLanes<LANES>],
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        let blocks: Vec<Block> = blocks
+            .iter()
+            .map(|b| (b.tangential, b.normal, b.overlap))
+            .collect();
+        blocks.serialize(serializer)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Vec<HistoryLanes<LANES>>, D::Error> {
+        let blocks = Vec::<Block>::deserialize(deserializer)?;
+        Ok(blocks
+            .into_iter()
+            .map(|(tangential, normal, overlap)| HistoryLanes {
+                tangential,
+                normal,
+                overlap,
+            })
+            .collect())
     }
 }
 

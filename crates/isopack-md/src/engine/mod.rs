@@ -1,5 +1,6 @@
 //! The MD engine: state, the velocity-Verlet step and the run loop.
 
+mod checkpoint;
 mod kick;
 mod observables;
 mod passes;
@@ -13,15 +14,16 @@ use isopack_core::{Cell, Material, Packing};
 use rayon::ThreadPool;
 
 use crate::contacts::{AllowedPairs, BeadView, ContactLoop};
-use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport, Stall};
+use crate::equilibrium::{Equilibrium, Observation, RunOutcome, RunReport};
 use crate::params::{CellControl, ExternalForce, MdParams};
 use crate::stress::CellDynamics;
 use crate::MdError;
+pub use checkpoint::{Checkpoint, Paused, RunProgress};
 use isopack_neighbors::VerletList;
 use isopack_simd::Simd;
 use kick::VelocityKick;
 use passes::Passes;
-use setup::{check_external_forces, check_packing, mobility, thread_pool};
+use setup::{check_packing, derived, thread_pool, Derived};
 
 /// The bead whose `speed` is largest, a NaN counting as the largest (the
 /// first such bead); 0 for no beads (an engine has at least two). When a
@@ -96,15 +98,11 @@ impl Md {
         let simd = Simd::from_env()?;
         params.validate()?;
         let n = check_packing(&packing)?;
-        let mobility = mobility(&params, n)?;
-        check_external_forces(&params.external_forces, n)?;
-        let dt = params
-            .time_step
-            .resolve(&params.material, params.cell.reference_pressure())?;
-        let dynamics = match &params.cell {
-            CellControl::Fixed => None,
-            CellControl::Stress(control) => Some(CellDynamics::new(control, n)),
-        };
+        let Derived {
+            mobility,
+            dt,
+            dynamics,
+        } = derived(&params, n)?;
         let Packing {
             cell,
             beads,
@@ -196,11 +194,33 @@ impl Md {
         max_time: f64,
         observer: &mut dyn FnMut(&Observation),
     ) -> Result<RunReport, MdError> {
+        self.run_checkpointed(criteria, max_time, None, observer, &mut |_| {})
+    }
+
+    /// [`run`](Self::run), which can be stopped and resumed: at every check,
+    /// before its observation, `pause` sees the run [`Paused`] and may save
+    /// its [`checkpoint`](Paused::checkpoint). Given the `progress` that
+    /// [`Md::resume`] returns with the engine (and the same `criteria` and
+    /// `max_time`), the run goes on from that check bit for bit as if it
+    /// had never stopped, and its report counts time and steps from the
+    /// original start. Pausing costs nothing when `pause` saves nothing.
+    pub fn run_checkpointed(
+        &mut self,
+        criteria: &Equilibrium,
+        max_time: f64,
+        progress: Option<RunProgress>,
+        observer: &mut dyn FnMut(&Observation),
+        pause: &mut dyn FnMut(&Paused<'_>),
+    ) -> Result<RunReport, MdError> {
         criteria.validate(max_time)?;
-        let start = (self.step, self.time);
+        let mut progress = progress.unwrap_or_else(|| RunProgress::starting(self));
+        let start = progress.start();
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
-        let mut stall = Stall::default();
         loop {
+            pause(&Paused {
+                md: self,
+                progress: &progress,
+            });
             let obs = self.observe();
             observer(&obs);
             let elapsed = self.time - start.1;
@@ -218,10 +238,10 @@ impl Md {
                     steps: self.step - start.0,
                     last: obs,
                     coordination: 2.0 * obs.contacts as f64 / self.n() as f64,
-                    quenches: stall.quenches,
+                    quenches: progress.stall().quenches,
                 });
             }
-            if stall.is_stalled(criteria, &obs) {
+            if progress.stall().is_stalled(criteria, &obs) {
                 self.zero_velocities();
             }
             let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;

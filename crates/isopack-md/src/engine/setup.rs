@@ -5,7 +5,38 @@ use std::sync::Arc;
 use isopack_core::Packing;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
+use crate::params::CellControl;
+use crate::stress::CellDynamics;
 use crate::{ExternalForce, MdError, MdParams};
+
+/// What the parameters fix for `n` beads.
+pub(super) struct Derived {
+    /// 0 for frozen beads, 1 for mobile ones.
+    pub mobility: Vec<f64>,
+    /// Time step, in τ.
+    pub dt: f64,
+    /// The cell's equation of motion, for a stress-controlled cell.
+    pub dynamics: Option<CellDynamics>,
+}
+
+/// The mobility, time step and cell dynamics `params` give `n` beads,
+/// after checking the frozen mask and the external forces against `n`.
+pub(super) fn derived(params: &MdParams, n: usize) -> Result<Derived, MdError> {
+    let mobility = mobility(params, n)?;
+    check_external_forces(&params.external_forces, n)?;
+    let dt = params
+        .time_step
+        .resolve(&params.material, params.cell.reference_pressure())?;
+    let dynamics = match &params.cell {
+        CellControl::Fixed => None,
+        CellControl::Stress(control) => Some(CellDynamics::new(control, n)),
+    };
+    Ok(Derived {
+        mobility,
+        dt,
+        dynamics,
+    })
+}
 
 /// A pool of `threads` threads, or none for one thread.
 pub(super) fn thread_pool(threads: usize) -> Result<Option<Arc<ThreadPool>>, MdError> {
@@ -24,7 +55,7 @@ pub(super) fn thread_pool(threads: usize) -> Result<Option<Arc<ThreadPool>>, MdE
 
 /// Checks that each external force acts on one of the `n` beads and is
 /// finite.
-pub(super) fn check_external_forces(forces: &[ExternalForce], n: usize) -> Result<(), MdError> {
+fn check_external_forces(forces: &[ExternalForce], n: usize) -> Result<(), MdError> {
     for f in forces {
         if f.bead as usize >= n {
             return Err(MdError::BeadIndex {
@@ -57,7 +88,7 @@ pub(super) fn check_packing(packing: &Packing) -> Result<usize, MdError> {
 }
 
 /// 0 for frozen beads, 1 for mobile ones.
-pub(super) fn mobility(params: &MdParams, n: usize) -> Result<Vec<f64>, MdError> {
+fn mobility(params: &MdParams, n: usize) -> Result<Vec<f64>, MdError> {
     match params.frozen.len() {
         0 => Ok(vec![1.0; n]),
         len if len == n => Ok(params

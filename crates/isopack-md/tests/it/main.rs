@@ -15,6 +15,7 @@ mod invariance;
 mod lattice;
 mod memory;
 mod only_between;
+mod resume;
 mod strain_rate;
 mod stress;
 mod tiling;

@@ -183,3 +183,26 @@ fn dilute_large_box_matches_brute_force() {
     assert!(reference.len() >= 100);
     assert_eq!(sorted(list.pairs()), reference);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// A list rebuilt from another's origin (a checkpoint's) has its pairs
+    /// in its order, its rows and its build count, whatever the positions
+    /// did since; a list never built has no origin.
+    #[test]
+    fn a_list_rebuilt_from_its_origin_is_the_same_list(sys in systems(), builds in 1u64..4) {
+        let mut list = VerletList::new(sys.cutoff, sys.skin).unwrap();
+        prop_assert!(list.origin().is_none());
+        for _ in 0..builds {
+            list.build(&sys.cell, &sys.s).unwrap();
+        }
+        let origin = list.origin().unwrap();
+        let mut again = VerletList::new(sys.cutoff, sys.skin).unwrap();
+        again.rebuild_from(&origin).unwrap();
+        prop_assert_eq!(again.pairs(), list.pairs());
+        prop_assert_eq!(again.row_offsets(), list.row_offsets());
+        prop_assert_eq!(again.build_count(), builds);
+        prop_assert!(again.is_valid(&sys.cell, &sys.s));
+    }
+}
