@@ -142,5 +142,33 @@ pub fn run(args: &BenchMdArgs) -> anyhow::Result<()> {
             args.threads[args.threads.len() - 1],
         ))?;
     }
+    let first = timed.first_mut().context("no thread count")?;
+    let step_s = walls[0].0 / args.steps as f64;
+    checkpoint_cost(&mut first.md, step_s)
+}
+
+/// Times one checkpoint of `md` (state copied, encoded, written and
+/// synced to a temporary file, as the pipeline writes it) and prints its
+/// size and wall time, also in steps of `step_s` seconds.
+fn checkpoint_cost(md: &mut Md, step_s: f64) -> anyhow::Result<()> {
+    let path = std::env::temp_dir().join(format!("isopack-bench-{}.partial", std::process::id()));
+    let mut cost = None;
+    let criteria = isopack_md::Equilibrium::paper();
+    md.run_checkpointed(&criteria, md.dt(), None, &mut |_| {}, &mut |paused| {
+        if cost.is_none() {
+            let start = Instant::now();
+            let written = isopack_io::write_checkpoint(&path, &paused.checkpoint());
+            cost = Some(written.map(|()| start.elapsed().as_secs_f64()));
+        }
+    })?;
+    let seconds = cost.context("the run paused at its first check")??;
+    let bytes = std::fs::metadata(&path)?.len();
+    std::fs::remove_file(&path)?;
+    let n = md.n();
+    crate::stdout::line(format_args!(
+        "{{\"bytes_per_bead\":{:.0},\"n\":{n},\"name\":\"md.checkpoint\",\"seconds\":{seconds:.4},\"steps_equivalent\":{:.0}}}",
+        bytes as f64 / n as f64,
+        seconds / step_s,
+    ))?;
     Ok(())
 }
