@@ -23,7 +23,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
-use isopack_cli::checkpoint::CheckpointArgs;
+use isopack_cli::pipeline::PipelineArgs;
 use isopack_core::Packing;
 use isopack_md::MdParams;
 use isopack_prep::{
@@ -83,7 +83,7 @@ pub fn run(args: AppendixEArgs) -> anyhow::Result<()> {
         seed: args.run.seed,
         max_time: args.run.max_time,
         threads: args.run.threads,
-        checkpoint: &args.run.checkpoint,
+        pipeline: &args.run.pipeline,
         tests: args.tests,
         turns: args.turns,
     })?;
@@ -107,7 +107,7 @@ pub struct Options<'a> {
     /// Tests run at once; default the machine's cores.
     pub threads: Option<usize>,
     /// How often the compressions checkpoint.
-    pub checkpoint: &'a CheckpointArgs,
+    pub pipeline: &'a PipelineArgs,
     /// Mechanisms tested per pressure.
     pub tests: usize,
     /// Longest duration of a test, in turns 2π/ω0.
@@ -181,7 +181,7 @@ struct Cached {
 /// `DIR/appendix-e.md` and `DIR/figure-12.*`; returns the Markdown.
 pub fn write(options: &Options<'_>) -> anyhow::Result<String> {
     let (pool, pipeline) =
-        crate::reproduce::workers(options.threads, options.out, options.checkpoint)?;
+        crate::reproduce::workers(options.threads, options.out, options.pipeline)?;
     let levels = levels(options.n, options.max_time)?;
     let wanted: Vec<(usize, usize)> = (0..levels.len())
         .flat_map(|l| (0..options.samples).map(move |k| (l, k)))

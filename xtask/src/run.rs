@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use anyhow::bail;
 use clap::Args;
 use isopack_analysis::RunProvenance;
-use isopack_cli::checkpoint::CheckpointArgs;
+use isopack_cli::pipeline::PipelineArgs;
 use isopack_cli::slurm::{self, SlurmArgs};
 use isopack_core::fcc_edge_cells;
 use isopack_prep::ENGINE_REVISION;
@@ -51,7 +51,7 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
     pub max_time: f64,
     #[command(flatten)]
-    pub checkpoint: CheckpointArgs,
+    pub pipeline: PipelineArgs,
     #[command(flatten, next_help_heading = "SLURM")]
     pub slurm: Box<SlurmArgs>,
 }

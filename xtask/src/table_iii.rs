@@ -115,7 +115,7 @@ pub fn write(args: &TableIiiArgs) -> anyhow::Result<Option<String>> {
     let (n, samples) = run.size();
     let jobs = jobs(args, n)?;
     let provenance = run.provenance();
-    let (pool, pipeline) = workers(run.threads, &run.out, &run.checkpoint)?;
+    let (pool, pipeline) = workers(run.threads, &run.out, &run.pipeline)?;
     let indices: Vec<usize> = match run.only_sample()? {
         Some(k) => vec![k],
         None => (0..samples).collect(),

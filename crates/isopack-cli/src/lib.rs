@@ -11,16 +11,16 @@
 //! Sec. III B 2 and IV B (`eta.rs` says what it assumes). [`slurm`]
 //! turns a command over independent samples into an sbatch job array
 //! (one task per sample, `--sample K`) and a collect job after it: the
-//! scripts in `DIR/slurm/` (issue 18). [`checkpoint`] is the option that
-//! sets how often a running MD stage saves its state.
+//! scripts in `DIR/slurm/` (issue 18). [`pipeline`] holds the options
+//! of how each sample's pipeline runs (checkpoints, MD threads).
 //!
 //! What it does not: no subcommand (those live in the binary, `main.rs`),
 //! no files but the SLURM scripts and the binary copy they run, nothing
 //! printed but the progress on standard error (`slurm::submit` returns its
 //! message for the command to print).
 
-pub mod checkpoint;
 mod eta;
+pub mod pipeline;
 mod progress;
 pub mod slurm;
 

@@ -11,12 +11,12 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use anyhow::{bail, Context};
 use clap::Args;
 use isopack_analysis::RunProvenance;
-use isopack_cli::checkpoint::CheckpointArgs;
+use isopack_cli::pipeline::PipelineArgs;
 use isopack_cli::slurm::{self, SlurmArgs};
 use isopack_cli::Progress;
 use isopack_core::Packing;
 use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
-use isopack_prep::{step_key, Pipeline, Procedure, State, StepRecord, ENGINE_REVISION};
+use isopack_prep::{Pipeline, Procedure, State, StepRecord, ENGINE_REVISION};
 use rayon::prelude::*;
 use serde_json::json;
 
@@ -63,7 +63,7 @@ pub struct PrepareArgs {
     #[arg(long)]
     pub print_procedure: bool,
     #[command(flatten)]
-    pub checkpoint: CheckpointArgs,
+    pub pipeline: PipelineArgs,
     #[command(flatten, next_help_heading = "SLURM")]
     pub slurm: SlurmArgs,
 }
@@ -116,7 +116,7 @@ pub fn run(args: &PrepareArgs) -> anyhow::Result<()> {
     };
     let mut seeds = args.all_seeds()?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
-    let pipeline = args.checkpoint.apply(Pipeline::new(out.join("cache")))?;
+    let pipeline = args.pipeline.apply(Pipeline::new(out.join("cache")))?;
     if let Some(k) = args.slurm.sample(seeds.len())? {
         seeds = vec![seeds[k]];
     }
@@ -198,7 +198,7 @@ fn prune_cache(
 ) -> anyhow::Result<()> {
     let mut parent = None;
     for step in &procedure.steps {
-        let key = step_key(parent, seed, step)?;
+        let key = pipeline.key(parent, seed, step)?;
         parent = Some(key);
         let checkpoint = pipeline.checkpoint_path(step, key);
         if fresh && checkpoint.exists() {

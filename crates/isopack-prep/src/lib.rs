@@ -12,6 +12,8 @@
 //! checkpoint of its run beside them every few minutes
 //! ([`Pipeline::checkpoint_every`]), so a step stopped in the middle goes
 //! on from its last checkpoint, with the bits of a run that never stopped.
+//! [`Pipeline::md_threads`] runs the MD steps on several threads (for one
+//! large packing); the count then enters their keys ([`Pipeline::key`]).
 //!
 //! States ([`State`]), with κ of eq. 21 and the inertia-number cap of
 //! eq. 23:

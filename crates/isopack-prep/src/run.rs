@@ -10,7 +10,7 @@ use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
 use isopack_md::Observation;
 use serde::{Deserialize, Serialize};
 
-use crate::steps::{run_step, Partial};
+use crate::steps::{run_step, StepRun};
 use crate::{step_key, PrepError, Procedure, Step, StepOutcome};
 
 /// Wall time between two checkpoints of an MD step, by default.
@@ -22,6 +22,7 @@ pub const CHECKPOINT_EVERY: Duration = Duration::from_secs(300);
 pub struct Pipeline {
     cache_dir: PathBuf,
     checkpoint_every: Duration,
+    md_threads: usize,
 }
 
 /// Progress of a pipeline, for progress bars and logs.
@@ -103,7 +104,31 @@ impl Pipeline {
         Pipeline {
             cache_dir: cache_dir.into(),
             checkpoint_every: CHECKPOINT_EVERY,
+            md_threads: 1,
         }
+    }
+
+    /// Runs each MD step on `threads` threads (isopack-md's own pool: for
+    /// one large packing; 0 counts as 1). Results then differ from one
+    /// thread's at round-off (bitwise repeatable for a thread count), so a
+    /// count above 1 enters the key of each MD step and of every step
+    /// after it.
+    pub fn md_threads(mut self, threads: usize) -> Self {
+        self.md_threads = threads.max(1);
+        self
+    }
+
+    /// The cache key of `step` after the step keyed `parent` (`None` for
+    /// the first) for the sample `seed`: [`step_key`], and for an MD step
+    /// run on more than one thread, the thread count.
+    pub fn key(&self, parent: Option<u64>, seed: u64, step: &Step) -> Result<u64, PrepError> {
+        let key = step_key(parent, seed, step)?;
+        Ok(match step {
+            Step::Compress { .. } if self.md_threads > 1 => {
+                step_key(Some(key), seed, &("md_threads", self.md_threads))?
+            }
+            _ => key,
+        })
     }
 
     /// Checkpoints each MD step after every `every` of wall time (at the
@@ -157,13 +182,14 @@ impl Pipeline {
         let mut records = Vec::with_capacity(procedure.steps.len());
         for (index, step) in procedure.steps.iter().enumerate() {
             check_shape(procedure, index, step, packing.is_some())?;
-            let key = step_key(parent, seed, step)?;
+            let key = self.key(parent, seed, step)?;
             let path = self.snapshot_path(step, key);
             let key_hex = format!("{key:016x}");
-            let partial = Partial {
+            let step_run = StepRun {
                 index,
-                path: self.checkpoint_path(step, key),
+                checkpoint: self.checkpoint_path(step, key),
                 every: self.checkpoint_every,
+                md_threads: self.md_threads,
             };
             let cached = path
                 .exists()
@@ -187,7 +213,7 @@ impl Pipeline {
             let (out, record) = if let Some(found) = cached {
                 found
             } else {
-                let (out, outcome) = run_step(step, seed, packing.take(), &partial, events)?;
+                let (out, outcome) = run_step(step, seed, packing.take(), &step_run, events)?;
                 let record = StepRecord {
                     step: step.clone(),
                     key: key_hex,
@@ -211,7 +237,7 @@ impl Pipeline {
                 write_snapshot(&path, &snapshot).map_err(|e| cache_error(&path, e))?;
                 // The finished step supersedes its checkpoint; one left
                 // behind (a failed removal) is never read again.
-                let _ = std::fs::remove_file(&partial.path);
+                let _ = std::fs::remove_file(&step_run.checkpoint);
                 (snapshot.packing, record)
             };
             events(Event::StepFinished {

@@ -32,13 +32,16 @@ const LS_START_DIAMETER: f64 = 1.0 - 1e-9;
 const LS_SEED_SALT: u64 = 0x4c53_5f67_726f_7774;
 const MIX_SEED_SALT: u64 = 0x4d49_585f_7374_6167;
 
-/// Where an MD step keeps its checkpoint, and how often it saves it.
-pub(crate) struct Partial {
+/// How the pipeline runs a step: its index, and for an MD step its
+/// checkpoint file, how often it saves it and the engine's threads.
+pub(crate) struct StepRun {
     /// Index of the step in its procedure.
     pub index: usize,
-    pub path: PathBuf,
+    pub checkpoint: PathBuf,
     /// Wall time between two checkpoints.
     pub every: Duration,
+    /// Threads of the MD engine.
+    pub md_threads: usize,
 }
 
 /// The checkpoint of a compression: the engine's and what the step itself
@@ -51,12 +54,12 @@ struct CompressCheckpoint {
 }
 
 /// Runs `step` on `input` (checked beforehand to be present exactly when the
-/// step needs one); an MD step checkpoints into `partial`.
+/// step needs one); an MD step runs and checkpoints as `step_run` says.
 pub(crate) fn run_step(
     step: &Step,
     seed: u64,
     input: Option<Packing>,
-    partial: &Partial,
+    step_run: &StepRun,
     events: &mut dyn FnMut(Event<'_>),
 ) -> Result<(Packing, StepOutcome), PrepError> {
     match (step, input) {
@@ -85,7 +88,7 @@ pub(crate) fn run_step(
                 cell_mass_per_bead: *cell_mass_per_bead,
                 quench: *quench,
             };
-            compress(input, *material, &dynamics, partial, events)
+            compress(input, *material, &dynamics, step_run, events)
         }
         (
             Step::LsCompress {
@@ -207,26 +210,29 @@ pub(crate) fn compress_params(
 /// Stress-controlled MD at P = 1, in the units of `material`'s pressure,
 /// from rest until equilibrium or `max_time`; records the largest elastic
 /// pressure seen at the checks (an overshoot of P while the packing jams).
-/// Goes on from the checkpoint in `partial` when there is a usable one, and
-/// saves one there every `partial.every`.
+/// Goes on from the checkpoint of `step_run` when there is a usable one, and
+/// saves one there every `step_run.every`.
 fn compress(
     input: Packing,
     material: Material,
     dynamics: &Dynamics,
-    partial: &Partial,
+    step_run: &StepRun,
     events: &mut dyn FnMut(Event<'_>),
 ) -> Result<(Packing, StepOutcome), PrepError> {
     let md_error = |source| PrepError::Md {
         step: "compress".into(),
         source,
     };
-    let params = compress_params(
-        material,
-        input.n(),
-        dynamics.max_inertia_number,
-        dynamics.cell_mass_per_bead,
-    );
-    let (mut md, progress, peak) = match resumed(partial, &params, input.n(), events) {
+    let params = MdParams {
+        threads: step_run.md_threads,
+        ..compress_params(
+            material,
+            input.n(),
+            dynamics.max_inertia_number,
+            dynamics.cell_mass_per_bead,
+        )
+    };
+    let (mut md, progress, peak) = match resumed(step_run, &params, input.n(), events) {
         Some((md, progress, peak)) => (md, Some(progress), peak),
         None => {
             let mut md = Md::new(in_pressure_units(&input, material), params).map_err(md_error)?;
@@ -247,23 +253,22 @@ fn compress(
                 (events.borrow_mut())(Event::Md(obs))
             },
             &mut |paused| {
-                if saved.elapsed() < partial.every {
+                if saved.elapsed() < step_run.every {
                     return;
                 }
                 let state = CompressCheckpoint {
                     md: paused.checkpoint(),
                     peak_pressure: peak_pressure.get(),
                 };
-                let error =
-                    write_checkpoint(&partial.path, &state)
-                        .err()
-                        .map(|e| PrepError::Cache {
-                            path: partial.path.clone(),
-                            source: Box::new(e),
-                        });
+                let error = write_checkpoint(&step_run.checkpoint, &state)
+                    .err()
+                    .map(|e| PrepError::Cache {
+                        path: step_run.checkpoint.clone(),
+                        source: Box::new(e),
+                    });
                 (events.borrow_mut())(Event::Checkpointed {
-                    index: partial.index,
-                    path: &partial.path,
+                    index: step_run.index,
+                    path: &step_run.checkpoint,
                     time: paused.time(),
                     error: error.as_ref(),
                 });
@@ -297,25 +302,25 @@ pub fn checkpoint_time(path: &Path) -> Result<f64, PrepError> {
 }
 
 /// The engine, run progress and peak pressure of the checkpoint in
-/// `partial`, if there is one and it belongs to this compression (`params`,
+/// `step_run`, if there is one and it belongs to this compression (`params`,
 /// `n` beads); one that does not, or cannot be read, is reported as
 /// discarded and the step starts afresh.
 fn resumed(
-    partial: &Partial,
+    step_run: &StepRun,
     params: &MdParams,
     n: usize,
     events: &mut dyn FnMut(Event<'_>),
 ) -> Option<(Md, RunProgress, f64)> {
-    if !partial.path.exists() {
+    if !step_run.checkpoint.exists() {
         return None;
     }
     let stale = |problem: String| PrepError::StaleCheckpoint {
-        path: partial.path.clone(),
+        path: step_run.checkpoint.clone(),
         problem,
     };
-    let read = read_checkpoint::<CompressCheckpoint>(&partial.path)
+    let read = read_checkpoint::<CompressCheckpoint>(&step_run.checkpoint)
         .map_err(|e| PrepError::Cache {
-            path: partial.path.clone(),
+            path: step_run.checkpoint.clone(),
             source: Box::new(e),
         })
         .and_then(|state| {
@@ -332,16 +337,16 @@ fn resumed(
     match read {
         Ok((md, progress, peak, time)) => {
             events(Event::Resumed {
-                index: partial.index,
-                path: &partial.path,
+                index: step_run.index,
+                path: &step_run.checkpoint,
                 time,
             });
             Some((md, progress, peak))
         }
         Err(error) => {
             events(Event::CacheDiscarded {
-                index: partial.index,
-                path: &partial.path,
+                index: step_run.index,
+                path: &step_run.checkpoint,
                 error: &error,
             });
             None

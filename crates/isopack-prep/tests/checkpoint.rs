@@ -24,9 +24,12 @@ fn procedure() -> Procedure {
     Procedure::for_state(State::A, 108, RUN_TIME).unwrap()
 }
 
-/// A pipeline in `dir` that checkpoints at every check.
-fn pipeline(dir: &Path) -> Pipeline {
-    Pipeline::new(dir).checkpoint_every(Duration::ZERO)
+/// A pipeline in `dir` that checkpoints at every check, its MD on
+/// `threads` threads.
+fn pipeline(dir: &Path, threads: usize) -> Pipeline {
+    Pipeline::new(dir)
+        .checkpoint_every(Duration::ZERO)
+        .md_threads(threads)
 }
 
 /// What a run said besides observations: (resumed at, discarded files).
@@ -36,9 +39,9 @@ struct Said {
     discarded: Vec<String>,
 }
 
-fn run(dir: &Path) -> (Packing, Vec<StepRecord>, Said) {
+fn run(dir: &Path, threads: usize) -> (Packing, Vec<StepRecord>, Said) {
     let mut said = Said::default();
-    let (packing, records) = pipeline(dir)
+    let (packing, records) = pipeline(dir, threads)
         .run(&procedure(), SEED, &mut |e| match e {
             Event::Resumed { time, .. } => said.resumed.push(time),
             Event::CacheDiscarded { path, error, .. } => {
@@ -53,10 +56,10 @@ fn run(dir: &Path) -> (Packing, Vec<StepRecord>, Said) {
 /// Runs until the first checkpoint at or after `STOP_AT` is on disk, then
 /// stops as a killed process would (the unwinding leaves the files as
 /// they are); returns the checkpoint's path.
-fn stop_mid_step(dir: &Path) -> PathBuf {
+fn stop_mid_step(dir: &Path, threads: usize) -> PathBuf {
     let mut written = None;
     let stopped = catch_unwind(AssertUnwindSafe(|| {
-        pipeline(dir).run(&procedure(), SEED, &mut |e| {
+        pipeline(dir, threads).run(&procedure(), SEED, &mut |e| {
             if let Event::Checkpointed {
                 path,
                 time,
@@ -77,40 +80,51 @@ fn stop_mid_step(dir: &Path) -> PathBuf {
     path
 }
 
+/// On one MD thread and on two: the keys of the two differ from the
+/// compression on (its thread count is part of its key), not before.
 #[test]
 fn a_stopped_compression_resumes_with_the_bits_of_an_unstopped_one() {
-    let whole_dir = scratch("whole");
-    let (whole, whole_records, said) = run(&whole_dir);
-    assert!(
-        said.resumed.is_empty() && said.discarded.is_empty(),
-        "{said:?}"
-    );
+    let mut keys = Vec::new();
+    for threads in [1, 2] {
+        let whole_dir = scratch(&format!("whole-{threads}"));
+        let (whole, whole_records, said) = run(&whole_dir, threads);
+        assert!(
+            said.resumed.is_empty() && said.discarded.is_empty(),
+            "{said:?}"
+        );
 
-    let dir = scratch("stopped");
-    let partial = stop_mid_step(&dir);
-    let (resumed, records, said) = run(&dir);
-    assert_eq!(said.resumed.len(), 1, "{said:?}");
-    assert!(said.resumed[0] >= STOP_AT, "{said:?}");
-    assert!(said.discarded.is_empty(), "{said:?}");
-    assert_eq!(resumed, whole, "the packing");
-    assert_eq!(records, whole_records, "the records");
-    assert!(!partial.exists(), "a finished step removes its checkpoint");
-    for d in [whole_dir, dir] {
-        std::fs::remove_dir_all(d).unwrap();
+        let dir = scratch(&format!("stopped-{threads}"));
+        let partial = stop_mid_step(&dir, threads);
+        let (resumed, records, said) = run(&dir, threads);
+        assert_eq!(said.resumed.len(), 1, "{said:?}");
+        assert!(said.resumed[0] >= STOP_AT, "{said:?}");
+        assert!(said.discarded.is_empty(), "{said:?}");
+        assert_eq!(resumed, whole, "{threads} threads: the packing");
+        assert_eq!(records, whole_records, "{threads} threads: the records");
+        assert!(!partial.exists(), "a finished step removes its checkpoint");
+        keys.push(records.iter().map(|r| r.key.clone()).collect::<Vec<_>>());
+        for d in [whole_dir, dir] {
+            std::fs::remove_dir_all(d).unwrap();
+        }
     }
+    assert_eq!(
+        keys[0][0], keys[1][0],
+        "the gas does not depend on MD threads"
+    );
+    assert_ne!(keys[0][1], keys[1][1], "the compression does");
 }
 
 #[test]
 fn a_damaged_checkpoint_is_a_warned_miss_and_the_step_starts_afresh() {
     let whole_dir = scratch("whole-d");
-    let (whole, _, _) = run(&whole_dir);
+    let (whole, _, _) = run(&whole_dir, 1);
     let dir = scratch("damaged");
-    let partial = stop_mid_step(&dir);
+    let partial = stop_mid_step(&dir, 1);
     let mut bytes = std::fs::read(&partial).unwrap();
     let last = bytes.len() - 1;
     bytes[last] ^= 0x40;
     std::fs::write(&partial, &bytes).unwrap();
-    let (packing, _, said) = run(&dir);
+    let (packing, _, said) = run(&dir, 1);
     assert!(said.resumed.is_empty(), "{said:?}");
     assert_eq!(said.discarded.len(), 1, "{said:?}");
     assert!(said.discarded[0].contains(".partial"), "{said:?}");

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use isopack_analysis::{analyse, Analysis, AnalysisParams, RunProvenance};
-use isopack_cli::checkpoint::CheckpointArgs;
+use isopack_cli::pipeline::PipelineArgs;
 use isopack_core::Packing;
 use isopack_prep::{Pipeline, Procedure, State, StepRecord};
 use rayon::prelude::*;
@@ -103,7 +103,7 @@ pub fn build(
     provenance: &RunProvenance,
 ) -> anyhow::Result<Ensemble> {
     let run = &args.run;
-    let (pool, pipeline) = workers(run.threads, &run.out, &run.checkpoint)?;
+    let (pool, pipeline) = workers(run.threads, &run.out, &run.pipeline)?;
     let recipe = Recipe::of(args, n);
     // Refuse a bad C parameter before hours of A are spent.
     if states.contains(&State::C) {
@@ -226,7 +226,7 @@ fn write_sample(out: &Path, s: &Sample, provenance: &RunProvenance) -> anyhow::R
 pub fn workers(
     threads: Option<usize>,
     out: &Path,
-    checkpoint: &CheckpointArgs,
+    pipeline_args: &PipelineArgs,
 ) -> anyhow::Result<(rayon::ThreadPool, Pipeline)> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
@@ -235,7 +235,7 @@ pub fn workers(
         .build()
         .context("building the sample thread pool")?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    Ok((pool, checkpoint.apply(Pipeline::new(out.join("cache")))?))
+    Ok((pool, pipeline_args.apply(Pipeline::new(out.join("cache")))?))
 }
 
 /// A finished sample's packing, its analysis and how its steps ended.

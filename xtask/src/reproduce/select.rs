@@ -122,7 +122,7 @@ pub fn run(args: SelectArgs) -> anyhow::Result<()> {
                 seed: run.seed,
                 max_time: run.max_time,
                 threads: run.threads,
-                checkpoint: &run.checkpoint,
+                pipeline: &run.pipeline,
                 tests: crate::appendix_e::TESTS_PER_PRESSURE,
                 turns: crate::appendix_e::TURNS,
             })

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use crate::common::scratch;
 
 /// (option, value, piece of the error message).
-const CASES: [(&str, &str, &str); 31] = [
+const CASES: [(&str, &str, &str); 37] = [
     ("--n", "0", "--n 0"),
     ("--n", "-108", "--n"),
     ("--n", "NaN", "--n"),
@@ -40,6 +40,12 @@ const CASES: [(&str, &str, &str); 31] = [
     ("--c-collisions", "1e300", "--c-collisions 1000"),
     ("--states", "", "--states"),
     ("--states", "A,Q", "unknown state `Q`"),
+    ("--checkpoint-every", "-1", "--checkpoint-every -1"),
+    ("--checkpoint-every", "NaN", "--checkpoint-every NaN"),
+    ("--checkpoint-every", "inf", "--checkpoint-every inf"),
+    ("--md-threads", "0", "--md-threads 0"),
+    ("--md-threads", "-1", "--md-threads"),
+    ("--md-threads", "1000000", "--md-threads 1000000"),
 ];
 
 /// A small valid run with `option` set to `value` (clap refuses repeated
@@ -54,6 +60,8 @@ fn arguments(option: &str, value: &str) -> Vec<String> {
         ("--seed", "1"),
         ("--c-dilation", "1.005"),
         ("--c-collisions", "50"),
+        ("--checkpoint-every", "300"),
+        ("--md-threads", "1"),
     ];
     valid
         .iter()
