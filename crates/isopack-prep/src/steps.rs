@@ -1,12 +1,12 @@
 //! What each kind of step does to its input: the engines called with the
 //! step's parameters.
 
-use isopack_core::{fcc_edge_cells, Beads, Friction, Material, Packing, ParamError};
-use isopack_ed::{EdError, EdState, HardSpheres, LsParams, MeltParams, Thermal};
 use std::cell::{Cell, RefCell};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use isopack_core::{fcc_edge_cells, Beads, Friction, Material, Packing, ParamError};
+use isopack_ed::{EdError, EdState, HardSpheres, LsParams, MeltParams, Thermal};
 use isopack_io::{read_checkpoint, write_checkpoint};
 use isopack_md::{
     CellControl, Checkpoint, Equilibrium, Md, MdParams, RunOutcome, RunProgress, StressControl,
@@ -37,6 +37,7 @@ const MIX_SEED_SALT: u64 = 0x4d49_585f_7374_6167;
 pub(crate) struct StepRun {
     /// Index of the step in its procedure.
     pub index: usize,
+    /// Checkpoint file of an MD step.
     pub checkpoint: PathBuf,
     /// Wall time between two checkpoints.
     pub every: Duration,
