@@ -11,8 +11,9 @@ use clap::Args;
 use isopack_core::{Friction, Material, Packing};
 use isopack_io::{
     contacts_path_beside, read_lammps_packing, read_snapshot, read_units_sidecar, ContactColumns,
-    DumpInput, Provenance, MAGIC,
+    DumpInput, Provenance, CHECKPOINT_MAGIC, MAGIC,
 };
+use isopack_prep::checkpoint_packing;
 
 /// How to read a LAMMPS dump (ignored for snapshots, which state
 /// everything).
@@ -55,13 +56,16 @@ pub struct Loaded {
     pub packing: Packing,
     /// How it was made (snapshots only).
     pub provenance: Option<Provenance>,
-    /// `"isopack snapshot"` or `"LAMMPS dump"`.
-    pub format: &'static str,
+    /// `"isopack snapshot"`, `"LAMMPS dump"` or `"isopack checkpoint at
+    /// t = … τ"`.
+    pub format: String,
 }
 
 /// Reads `path` as a snapshot (by its magic bytes or its `.isnap` name,
-/// so that a damaged snapshot gets the snapshot reader's diagnosis) or a
-/// LAMMPS text dump (a file that starts with `ITEM:`).
+/// so that a damaged snapshot gets the snapshot reader's diagnosis), the
+/// checkpoint of a compression in progress (`.partial` in a step cache:
+/// its packing as it stands), or a LAMMPS text dump (a file that starts
+/// with `ITEM:`).
 pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
     let mut head = [0u8; 8];
     let read = File::open(path)
@@ -74,7 +78,16 @@ pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
         return Ok(Loaded {
             packing: snapshot.packing,
             provenance: Some(snapshot.provenance),
-            format: "isopack snapshot",
+            format: "isopack snapshot".into(),
+        });
+    }
+    if head == CHECKPOINT_MAGIC || path.extension().is_some_and(|e| e == "partial") {
+        refuse_dump_options(path, args)?;
+        let (time, packing) = checkpoint_packing(path)?;
+        return Ok(Loaded {
+            packing,
+            provenance: None,
+            format: format!("isopack checkpoint at t = {time:.1} τ"),
         });
     }
     if !String::from_utf8_lossy(head)
@@ -82,14 +95,14 @@ pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
         .starts_with("ITEM:")
     {
         bail!(
-            "`{}` is neither an isopack snapshot nor a LAMMPS text dump (it starts with neither `ISOPACK` nor `ITEM:`)",
+            "`{}` is neither an isopack snapshot or checkpoint nor a LAMMPS text dump (it starts with neither `ISOPACK`, `ISOPCKPT` nor `ITEM:`)",
             path.display()
         );
     }
     Ok(Loaded {
         packing: load_dump(path, args)?,
         provenance: None,
-        format: "LAMMPS dump",
+        format: "LAMMPS dump".into(),
     })
 }
 

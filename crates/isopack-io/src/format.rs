@@ -5,6 +5,9 @@ use crate::SnapshotError;
 /// First 8 bytes of every snapshot file.
 pub const MAGIC: [u8; 8] = *b"ISOPACK\0";
 
+/// First 8 bytes of every checkpoint file.
+pub const CHECKPOINT_MAGIC: [u8; 8] = *b"ISOPCKPT";
+
 /// Snapshot format version written by this build. Bump it whenever the
 /// postcard layout of `Snapshot` changes, and keep reading the older ones.
 ///
@@ -46,7 +49,7 @@ pub(crate) const SNAPSHOT: Container = Container {
 /// versions (the engine's state is not a packing).
 pub(crate) const CHECKPOINT: Container = Container {
     kind: "checkpoint",
-    magic: *b"ISOPCKPT",
+    magic: CHECKPOINT_MAGIC,
     version: 1,
     oldest: 1,
 };

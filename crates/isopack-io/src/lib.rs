@@ -100,7 +100,7 @@ pub use checkpoint::{read_checkpoint, write_checkpoint};
 pub use dump_read::{contacts_path_beside, read_lammps_packing, read_units_sidecar};
 pub use dump_read::{ColumnRef, ContactColumns, ContactField, DumpError, DumpInput, DumpProblem};
 pub use error::{IoError, SnapshotError};
-pub use format::{FORMAT_VERSION, HEADER_LEN, MAGIC, OLDEST_READABLE_VERSION};
+pub use format::{CHECKPOINT_MAGIC, FORMAT_VERSION, HEADER_LEN, MAGIC, OLDEST_READABLE_VERSION};
 pub use gsd::write_gsd;
 pub use lammps::{units_sidecar_path, write_lammps_contacts, write_lammps_dump};
 pub use snapshot::{decode_snapshot, encode_snapshot, read_snapshot, write_snapshot};

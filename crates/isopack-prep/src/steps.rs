@@ -292,14 +292,21 @@ fn compress(
     Ok((md.packing(), outcome))
 }
 
-/// The MD time, in τ, at which the compression checkpoint at `path` was
-/// taken, after reading and checking it whole (header, checksum, content).
-pub fn checkpoint_time(path: &Path) -> Result<f64, PrepError> {
+/// The packing of a compression in progress, from its checkpoint at
+/// `path`, and the MD time of the checkpoint, in τ: read and checked whole
+/// (header, checksum, the engine's parts), so that a running preparation
+/// can be looked at (`isopack info`, `analyse`, `export`).
+pub fn checkpoint_packing(path: &Path) -> Result<(f64, Packing), PrepError> {
     let state = read_checkpoint::<CompressCheckpoint>(path).map_err(|e| PrepError::Cache {
         path: path.to_path_buf(),
         source: Box::new(e),
     })?;
-    Ok(state.md.time())
+    let time = state.md.time();
+    let (md, _) = Md::resume(state.md).map_err(|source| PrepError::Md {
+        step: "compress".into(),
+        source,
+    })?;
+    Ok((time, md.packing()))
 }
 
 /// The engine, run progress and peak pressure of the checkpoint in

@@ -190,7 +190,7 @@ pub fn assert_same_files(
 pub fn assert_cache_whole(dir: &Path, what: &str) {
     for path in visible_files(&dir.join("cache")) {
         let whole = if path.extension().is_some_and(|e| e == "partial") {
-            isopack_prep::checkpoint_time(&path)
+            isopack_prep::checkpoint_packing(&path)
                 .map(drop)
                 .map_err(|e| e.to_string())
         } else {

@@ -95,7 +95,7 @@ fn bad_files_get_their_message() {
     fs::write(&other, "hello").unwrap();
     fails_with(
         &["info", arg(&other)],
-        "neither an isopack snapshot nor a LAMMPS text dump",
+        "neither an isopack snapshot or checkpoint nor a LAMMPS text dump",
     );
     // A dump without radius, and wrong contact columns.
     let dump = dir.join("user.dump");
@@ -153,4 +153,65 @@ fn bad_files_get_their_message() {
     let typo = crate::common::isopack(&["info", arg(&dump), "--contact-columns", "i=1,q=2"]);
     assert_eq!(typo.code, 2, "a malformed mapping is a usage error");
     assert!(typo.stderr.contains("unknown field `q`"), "{}", typo.stderr);
+}
+
+/// A running preparation's checkpoint (`cache/*.partial`), copied while
+/// the compression runs: `info` gives its packing as it stands and the
+/// time, `export` writes it; a damaged one is refused naming the check.
+#[test]
+fn a_running_compressions_checkpoint_can_be_looked_at() {
+    let dir = scratch("info_checkpoint");
+    let out = dir.join("run");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_isopack"))
+        .args(["prepare", "--state", "A", "--n", "108", "--max-time", "400"])
+        .args(["--checkpoint-every", "0", "--out", arg(&out)])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("isopack starts");
+    let copy = dir.join("running.partial");
+    let start = std::time::Instant::now();
+    // The first checkpoint is the gas at t = 0: wait for a later one.
+    let j = loop {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before a checkpoint"
+        );
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "no checkpoint after t = 0 in 2 min"
+        );
+        let cache = fs::read_dir(out.join("cache"))
+            .into_iter()
+            .flatten()
+            .flatten();
+        let partial = cache
+            .map(|e| e.path())
+            .find(|p| p.extension() == Some("partial".as_ref()));
+        // A rename replaces the file: the copy reads one whole version.
+        if partial.is_some_and(|p| fs::copy(&p, &copy).is_ok()) {
+            let j = json(&ok(&["info", "--json", arg(&copy)]));
+            if !j["format"].as_str().unwrap().ends_with("t = 0.0 τ") {
+                break j;
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        j["format"]
+            .as_str()
+            .unwrap()
+            .starts_with("isopack checkpoint at t = "),
+        "{j}"
+    );
+    assert_eq!(j["n"], 108);
+    let phi = j["phi"].as_f64().unwrap();
+    assert!((0.45..0.7).contains(&phi), "Φ = {phi}: the gas compressing");
+    export(&copy, "lammps", &dir.join("running.dump"));
+    let mut bytes = fs::read(&copy).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 1;
+    fs::write(&copy, bytes).unwrap();
+    fails_with(&["info", arg(&copy)], "checksum");
 }
