@@ -62,6 +62,12 @@ impl PairColumns {
         }
     }
 
+    /// Whether every column has the same length.
+    fn is_rectangular(&self) -> bool {
+        let len = self.len();
+        self.j.len() == len && self.image.iter().all(|c| c.len() == len)
+    }
+
     pub(super) fn image_of(&self, k: usize) -> [i8; 3] {
         [self.image[0][k], self.image[1][k], self.image[2][k]]
     }
@@ -136,13 +142,10 @@ impl Contacts {
             (self.pairs.i[k], self.pairs.j[k], self.pairs.image_of(k)) == (p.i, p.j, p.image)
         };
         let slots = self.len();
-        let columns = [
-            self.pairs.len(),
-            self.slot.len(),
-            self.pairs.j.len(),
-            self.pairs.image.iter().map(Vec::len).min().unwrap_or(0),
-        ];
-        if columns.iter().any(|&len| len != pairs.len()) {
+        let rectangular = [&self.pairs, &self.slots, &self.candidates]
+            .iter()
+            .all(|c| c.is_rectangular());
+        if !rectangular || self.pairs.len() != pairs.len() || self.slot.len() != pairs.len() {
             Some("columns of unequal lengths".into())
         } else if !pairs.iter().enumerate().all(|(k, p)| same(k, p)) {
             Some("pairs differ from the list's".into())

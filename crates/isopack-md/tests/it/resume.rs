@@ -139,6 +139,11 @@ fn a_checkpoint_whose_parts_disagree_is_refused() {
     });
     let message = refusal(moved_list);
     assert!(message.contains("pairs"), "{message}");
+    let short_column = edited(&checkpoint, |j| {
+        let slots = &mut j["contacts"]["store"]["chunks"][0]["slots"];
+        slots["j"].as_array_mut().unwrap().pop();
+    });
+    assert!(refusal(short_column).contains("unequal lengths"));
     let more_threads = edited(&checkpoint, |j| j["params"]["threads"] = 2.into());
     assert!(refusal(more_threads).contains("chunks"));
 }
