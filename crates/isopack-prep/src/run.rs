@@ -211,6 +211,9 @@ impl Pipeline {
                 cached: cached.is_some(),
             });
             let (out, record) = if let Some(found) = cached {
+                // A run stopped between storing the step and removing its
+                // checkpoint left the checkpoint behind.
+                let _ = std::fs::remove_file(&step_run.checkpoint);
                 found
             } else {
                 let (out, outcome) = run_step(step, seed, packing.take(), &step_run, events)?;

@@ -134,3 +134,23 @@ fn a_damaged_checkpoint_is_a_warned_miss_and_the_step_starts_afresh() {
         std::fs::remove_dir_all(d).unwrap();
     }
 }
+
+/// A run killed after storing a step but before removing its checkpoint
+/// leaves both: the next run reads the step from the cache and removes the
+/// checkpoint (the SIGKILL fault test found this).
+#[test]
+fn a_checkpoint_left_beside_its_finished_step_is_removed() {
+    let dir = scratch("left-behind");
+    let partial = stop_mid_step(&dir, 1);
+    let bytes = std::fs::read(&partial).unwrap();
+    let (finished, _, _) = run(&dir, 1);
+    std::fs::write(&partial, bytes).unwrap();
+    let (again, _, said) = run(&dir, 1);
+    assert!(
+        said.resumed.is_empty(),
+        "the finished step is not resumed: {said:?}"
+    );
+    assert_eq!(again, finished);
+    assert!(!partial.exists(), "{} left behind", partial.display());
+    std::fs::remove_dir_all(dir).unwrap();
+}
