@@ -86,6 +86,7 @@ impl RunArgs {
         if !self.slurm.submits() {
             return Ok(false);
         }
+        self.slurm.check_md_threads(self.pipeline.md_threads)?;
         let array = slurm::Array {
             out: &self.out,
             samples: self.size().1,

@@ -117,6 +117,7 @@ pub fn run(args: &PrepareArgs) -> anyhow::Result<()> {
     let mut seeds = args.all_seeds()?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
     let pipeline = args.pipeline.apply(Pipeline::new(out.join("cache")))?;
+    args.slurm.check_md_threads(args.pipeline.md_threads)?;
     if let Some(k) = args.slurm.sample(seeds.len())? {
         seeds = vec![seeds[k]];
     }

@@ -82,6 +82,18 @@ impl SlurmArgs {
         self.slurm || self.slurm_dry_run
     }
 
+    /// Refuses MD threads (`--md-threads`) beyond the cores each job is
+    /// given (`--cpus-per-task`), when submitting.
+    pub fn check_md_threads(&self, md_threads: usize) -> anyhow::Result<()> {
+        if self.submits() && md_threads > self.cpus_per_task {
+            bail!(
+                "--md-threads {md_threads} needs --cpus-per-task {md_threads} or more: each job gets --cpus-per-task cores (now {})",
+                self.cpus_per_task
+            );
+        }
+        Ok(())
+    }
+
     /// The one sample to run (`--sample`), checked against `samples`.
     pub fn sample(&self, samples: usize) -> anyhow::Result<Option<usize>> {
         match self.sample {

@@ -94,6 +94,23 @@ fn the_dry_run_writes_one_task_per_seed_without_fresh() {
     let _ = fs::remove_dir_all(dir);
 }
 
+/// A job's MD threads must fit its cores: `--md-threads 2` is refused
+/// with one core per job and forwarded to the jobs with two.
+#[test]
+fn md_threads_must_fit_the_cores_of_a_job() {
+    let dir = scratch("prepare-slurm-md-threads");
+    let mut words = prepare_a(&dir);
+    words.extend(["--md-threads", "2", "--slurm-dry-run"].map(str::to_owned));
+    let words: Vec<&str> = words.iter().map(String::as_str).collect();
+    fails_with(&words, "--md-threads 2 needs --cpus-per-task 2 or more");
+    assert!(!dir.join("slurm").exists(), "refused before any file");
+    ok(&[&words[..], &["--cpus-per-task", "2"]].concat());
+    let script = fs::read_to_string(dir.join("slurm/sample.sh")).expect("the array script");
+    let exec = script.lines().last().expect("an exec line");
+    assert!(exec.contains("--md-threads 2"), "{exec}");
+    let _ = fs::remove_dir_all(dir);
+}
+
 #[test]
 fn bad_seed_ranges_are_named() {
     let dir = scratch("prepare-bad-seeds");
