@@ -9,12 +9,11 @@
 //! gives the same pairs in the same order.
 
 use glam::DVec3;
+use isopack_contact::HertzMindlin;
 use isopack_core::Cell;
 use isopack_neighbors::{ListOrigin, VerletList};
 use isopack_simd::Simd;
 use serde::{Deserialize, Serialize};
-
-use isopack_contact::HertzMindlin;
 
 use super::passes::Passes;
 use super::setup::{derived, thread_pool, Derived};
