@@ -211,9 +211,6 @@ impl Pipeline {
                 cached: cached.is_some(),
             });
             let (out, record) = if let Some(found) = cached {
-                // A run stopped between storing the step and removing its
-                // checkpoint left the checkpoint behind.
-                let _ = std::fs::remove_file(&step_run.checkpoint);
                 found
             } else {
                 let (out, outcome) = run_step(step, seed, packing.take(), &step_run, events)?;
@@ -238,11 +235,12 @@ impl Pipeline {
                     provenance,
                 };
                 write_snapshot(&path, &snapshot).map_err(|e| cache_error(&path, e))?;
-                // The finished step supersedes its checkpoint; one left
-                // behind (a failed removal) is never read again.
-                let _ = std::fs::remove_file(&step_run.checkpoint);
                 (snapshot.packing, record)
             };
+            // The stored step supersedes its checkpoint, also one that a run
+            // stopped between storing and removing left behind; one whose
+            // removal fails is never read again.
+            let _ = std::fs::remove_file(&step_run.checkpoint);
             events(Event::StepFinished {
                 index,
                 record: &record,

@@ -292,15 +292,21 @@ fn compress(
     Ok((md.packing(), outcome))
 }
 
+/// The compression checkpoint at `path`, read and checked (header,
+/// checksum, decoding); an error names the file.
+fn read_compress_checkpoint(path: &Path) -> Result<CompressCheckpoint, PrepError> {
+    read_checkpoint(path).map_err(|e| PrepError::Cache {
+        path: path.to_path_buf(),
+        source: Box::new(e),
+    })
+}
+
 /// The packing of a compression in progress, from its checkpoint at
 /// `path`, and the MD time of the checkpoint, in τ: read and checked whole
 /// (header, checksum, the engine's parts), so that a running preparation
 /// can be looked at (`isopack info`, `analyse`, `export`).
 pub fn checkpoint_packing(path: &Path) -> Result<(f64, Packing), PrepError> {
-    let state = read_checkpoint::<CompressCheckpoint>(path).map_err(|e| PrepError::Cache {
-        path: path.to_path_buf(),
-        source: Box::new(e),
-    })?;
+    let state = read_compress_checkpoint(path)?;
     let time = state.md.time();
     let (md, _) = Md::resume(state.md).map_err(|source| PrepError::Md {
         step: "compress".into(),
@@ -326,22 +332,17 @@ fn resumed(
         path: step_run.checkpoint.clone(),
         problem,
     };
-    let read = read_checkpoint::<CompressCheckpoint>(&step_run.checkpoint)
-        .map_err(|e| PrepError::Cache {
-            path: step_run.checkpoint.clone(),
-            source: Box::new(e),
-        })
-        .and_then(|state| {
-            if state.md.params() != params || state.md.n() != n {
-                return Err(stale(format!(
-                    "its MD parameters or bead count ({}) differ",
-                    state.md.n()
-                )));
-            }
-            let time = state.md.time();
-            let (md, progress) = Md::resume(state.md).map_err(|e| stale(e.to_string()))?;
-            Ok((md, progress, state.peak_pressure, time))
-        });
+    let read = read_compress_checkpoint(&step_run.checkpoint).and_then(|state| {
+        if state.md.params() != params || state.md.n() != n {
+            return Err(stale(format!(
+                "its MD parameters or bead count ({}) differ",
+                state.md.n()
+            )));
+        }
+        let time = state.md.time();
+        let (md, progress) = Md::resume(state.md).map_err(|e| stale(e.to_string()))?;
+        Ok((md, progress, state.peak_pressure, time))
+    });
     match read {
         Ok((md, progress, peak, time)) => {
             events(Event::Resumed {
