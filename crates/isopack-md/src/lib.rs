@@ -28,6 +28,8 @@
 //! With ζ = 0, µ = 0 and a fixed cell it is symplectic: energy (kinetic +
 //! eq. 24 elastic) is conserved up to O(dt²) fluctuations without drift, and
 //! momentum to round-off (pair forces are applied as exact opposites).
+//! Within a run, the closing half kick of one step and the opening half kick
+//! of the next are one pass over the beads, with the bits of two.
 //!
 //! The contact loop: each pair of the Verlet list that touches gets a
 //! contact slot, which it keeps until the next list build (touching or not:

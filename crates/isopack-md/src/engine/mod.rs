@@ -21,7 +21,7 @@ use crate::MdError;
 pub use checkpoint::{Checkpoint, Paused, RunProgress};
 use isopack_neighbors::VerletList;
 use isopack_simd::Simd;
-use kick::VelocityKick;
+use kick::{Kicks, VelocityKick};
 use passes::Passes;
 use setup::{check_packing, derived, thread_pool, Derived};
 
@@ -163,25 +163,34 @@ impl Md {
 
     /// Advances by one time step (velocity Verlet, see the crate docs).
     pub fn step(&mut self) -> Result<(), MdError> {
-        self.on_pool(Md::advance)
+        self.on_pool(|md| md.advance(1))
     }
 
-    /// [`step`](Self::step) on the current thread (on the pool's workers
-    /// when there is a pool).
-    fn advance(&mut self) -> Result<(), MdError> {
-        let half = 0.5 * self.dt;
-        self.kick_beads(half)?;
-        self.kick_cell(half);
-        self.drift()?;
-        if !self.neighbors.is_valid(&self.cell, &self.s) {
-            self.rebuild_neighbors()?;
+    /// Advances by `steps` time steps on the current thread (on the pool's
+    /// workers when there is a pool). Between two steps nothing changes
+    /// the forces or the cell lengths, so the last half-kick of one step and
+    /// the first of the next are one pass over the beads ([`Kicks::Twice`]):
+    /// the bits of stepping one step at a time, with one pass fewer.
+    fn advance(&mut self, steps: u64) -> Result<(), MdError> {
+        if steps == 0 {
+            return Ok(());
         }
-        self.evaluate_forces(self.dt)?;
-        let kinetic = self.kick_beads(half)?;
-        self.cell_accel = self.cell_acceleration(kinetic);
-        self.kick_cell(half);
-        self.step += 1;
-        self.time += self.dt;
+        let half = 0.5 * self.dt;
+        self.kick_beads(half, Kicks::Once)?;
+        for left in (0..steps).rev() {
+            self.kick_cell(half);
+            self.drift()?;
+            if !self.neighbors.is_valid(&self.cell, &self.s) {
+                self.rebuild_neighbors()?;
+            }
+            self.evaluate_forces(self.dt)?;
+            let kicks = if left == 0 { Kicks::Once } else { Kicks::Twice };
+            let kinetic = self.kick_beads(half, kicks)?;
+            self.cell_accel = self.cell_acceleration(kinetic);
+            self.kick_cell(half);
+            self.step += 1;
+            self.time += self.dt;
+        }
         Ok(())
     }
 
@@ -247,7 +256,7 @@ impl Md {
             let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
             let steps = steps_per_check.min(remaining.max(1));
             // One hand-over to the pool per check, not per step.
-            self.on_pool(|md| (0..steps).try_for_each(|_| md.advance()))?;
+            self.on_pool(|md| md.advance(steps))?;
         }
     }
 
@@ -343,28 +352,32 @@ impl Md {
         self.cell_rate = DVec3::ZERO;
     }
 
-    /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads; returns
-    /// Σ m (L ṡ)² per axis after the kick. Fails on a non-finite velocity or
-    /// a displacement per step beyond half the skin, naming the fastest
-    /// bead (a non-finite one first).
-    fn kick_beads(&mut self, h: f64) -> Result<DVec3, MdError> {
+    /// `ṡ += h F/(m L)`, `ω += h Γ/I` for mobile beads, once or twice
+    /// (the end of this step and the start of the next); returns
+    /// Σ m (L ṡ)² per axis after the first kick. Fails on a non-finite
+    /// velocity or a displacement per step beyond half the skin, naming the
+    /// fastest bead (a non-finite one first) and the step whose kick failed.
+    fn kick_beads(&mut self, h: f64, kicks: Kicks) -> Result<DVec3, MdError> {
         let l = self.cell.lengths();
         let limit = 0.5 * self.params.skin / self.dt;
         let kick = VelocityKick {
             h,
             lengths: l,
             limit2: limit * limit,
+            kicks,
         };
         let (force, torque) = (self.contacts.force(), self.contacts.torque());
         let (kinetic, within) =
             (self.passes).kick_velocities(self.simd, &kick, &mut self.sdot, &self.mobility, force);
-        if !within {
+        if !(within.first && within.second) {
+            let step = self.step + u64::from(within.first);
             let b = fastest(&self.sdot, |v| (v * l).length_squared());
-            return Err(self.speed_error(b, self.sdot[b] * l));
+            return Err(self.speed_error(step, b, self.sdot[b] * l));
         }
         if self.law.friction().is_frictional() {
             let hi = h / MOMENT_OF_INERTIA;
-            if !(self.passes).kick_spins(self.simd, hi, &mut self.omega, &self.mobility, torque) {
+            let (omega, mobility) = (&mut self.omega, &self.mobility);
+            if !(self.passes).kick_spins(self.simd, hi, kicks, omega, mobility, torque) {
                 let b = fastest(&self.omega, DVec3::length_squared);
                 return Err(MdError::NonFinite {
                     step: self.step,
@@ -375,17 +388,17 @@ impl Md {
         Ok(kinetic)
     }
 
-    fn speed_error(&self, bead: usize, velocity: DVec3) -> MdError {
+    fn speed_error(&self, step: u64, bead: usize, velocity: DVec3) -> MdError {
         if velocity.is_finite() {
             MdError::TooFast {
-                step: self.step,
+                step,
                 bead: bead as u32,
                 displacement: velocity.length() * self.dt,
                 skin: self.params.skin,
             }
         } else {
             MdError::NonFinite {
-                step: self.step,
+                step,
                 bead: bead as u32,
             }
         }

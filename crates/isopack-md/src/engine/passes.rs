@@ -13,15 +13,15 @@ use isopack_core::Cell;
 use isopack_simd::Simd;
 use rayon::prelude::*;
 
-use super::kick::{kick_spins, kick_velocities, VelocityKick, GROUP};
+use super::kick::{kick_spins, kick_velocities, Kicks, VelocityKick, Within, GROUP};
 
 /// How the per-bead passes run.
 #[derive(Debug, Clone)]
 pub(super) struct Passes {
     /// Beads per chunk; `None` on the calling thread.
     chunk: Option<usize>,
-    /// Each chunk's kinetic sum and speed check, in chunk order.
-    partial: Vec<(DVec3, bool)>,
+    /// Each chunk's kinetic sum and speed checks, in chunk order.
+    partial: Vec<(DVec3, Within)>,
 }
 
 impl Passes {
@@ -37,12 +37,12 @@ impl Passes {
         let chunk = n.div_ceil(threads).next_multiple_of(GROUP);
         Passes {
             chunk: Some(chunk),
-            partial: vec![(DVec3::ZERO, true); n.div_ceil(chunk)],
+            partial: vec![(DVec3::ZERO, Within::ALL); n.div_ceil(chunk)],
         }
     }
 
     /// [`kick_velocities`] over all beads: Σ (L ṡ)² per axis after the
-    /// kick, and whether every bead stayed within the limit.
+    /// first half-kick, and whether every bead stayed within the limit.
     pub fn kick_velocities(
         &mut self,
         simd: Simd,
@@ -50,7 +50,7 @@ impl Passes {
         sdot: &mut [DVec3],
         mobility: &[f64],
         force: &[DVec3],
-    ) -> (DVec3, bool) {
+    ) -> (DVec3, Within) {
         let Some(len) = self.chunk else {
             return kick_velocities(simd, kick, sdot, mobility, force);
         };
@@ -60,7 +60,7 @@ impl Passes {
             .for_each(|((partial, v), (m, f))| *partial = kick_velocities(simd, kick, v, m, f));
         let (first, rest) = self.partial.split_first().expect("at least one chunk");
         rest.iter().fold(*first, |(kinetic, within), (k, w)| {
-            (kinetic + *k, within & *w)
+            (kinetic + *k, within.and(*w))
         })
     }
 
@@ -69,17 +69,18 @@ impl Passes {
         &self,
         simd: Simd,
         hi: f64,
+        kicks: Kicks,
         omega: &mut [DVec3],
         mobility: &[f64],
         torque: &[DVec3],
     ) -> bool {
         let Some(len) = self.chunk else {
-            return kick_spins(simd, hi, omega, mobility, torque);
+            return kick_spins(simd, hi, kicks, omega, mobility, torque);
         };
         // Every chunk is kicked (no early exit), as on one thread.
         (omega.par_chunks_mut(len))
             .zip(mobility.par_chunks(len).zip(torque.par_chunks(len)))
-            .map(|(w, (m, t))| kick_spins(simd, hi, w, m, t))
+            .map(|(w, (m, t))| kick_spins(simd, hi, kicks, w, m, t))
             .reduce(|| true, |a, b| a & b)
     }
 
@@ -109,6 +110,6 @@ impl Passes {
 
     /// Heap memory held, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        self.partial.capacity() * size_of::<(DVec3, bool)>()
+        self.partial.capacity() * size_of::<(DVec3, Within)>()
     }
 }
