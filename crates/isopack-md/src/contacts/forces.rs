@@ -35,7 +35,13 @@ pub(crate) struct BeadView<'a> {
     pub dt: f64,
 }
 
-/// Forces and torques accumulated by one chunk of pairs.
+/// Forces and torques accumulated by one chunk of pairs, over the beads
+/// from the chunk's first one on: `force[b - first]` is bead b's, where
+/// `first` = n − `force.len()`. The pairs of a chunk are rows of the list
+/// from some bead i on, and every pair has j > i, so no bead before the
+/// first row's gets a force; the first chunk's accumulator, which ends up
+/// holding the totals, covers every bead. (On two threads this halves the
+/// second chunk's reset and reduction.)
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub(crate) struct Accumulator {
     pub force: Vec<DVec3>,
@@ -53,13 +59,27 @@ impl Accumulator {
         (self.force.capacity() + self.torque.capacity()) * size_of::<DVec3>()
     }
 
-    fn reset(&mut self, n: usize) {
+    /// The first bead covered, of `n`.
+    fn first(&self, n: usize) -> usize {
+        n - self.force.len()
+    }
+
+    /// Zero forces for the beads `first..n`.
+    fn reset(&mut self, n: usize, first: usize) {
+        let len = n - first.min(n);
         self.force.clear();
-        self.force.resize(n, DVec3::ZERO);
+        self.force.resize(len, DVec3::ZERO);
         self.torque.clear();
-        self.torque.resize(n, DVec3::ZERO);
+        self.torque.resize(len, DVec3::ZERO);
         self.virial = DVec3::ZERO;
         self.deepest = 0.0;
+    }
+
+    /// Whether this can be the accumulator of a chunk over `n` beads (the
+    /// first chunk's: covering all of them).
+    pub fn fits(&self, n: usize, covers_all: bool) -> bool {
+        let len = self.force.len();
+        self.torque.len() == len && (len == n || (!covers_all && len < n))
     }
 }
 
@@ -76,8 +96,12 @@ pub(crate) fn evaluate_contacts(
 ) {
     let n = view.s.len();
     let frictional = law.friction().is_frictional();
-    let run = |contacts: &mut Contacts, acc: &mut Accumulator| {
-        acc.reset(n);
+    let run = |c: usize, contacts: &mut Contacts, acc: &mut Accumulator| {
+        let first = match c {
+            0 => 0,
+            _ => contacts.pairs.i.first().map_or(n, |&i| i as usize),
+        };
+        acc.reset(n, first);
         if n == 0 {
             return;
         }
@@ -88,18 +112,20 @@ pub(crate) fn evaluate_contacts(
         }
     };
     if acc.len() == 1 {
-        run(&mut store.chunks[0], &mut acc[0]);
+        run(0, &mut store.chunks[0], &mut acc[0]);
     } else {
         (store.chunks.par_iter_mut(), acc.par_iter_mut())
             .into_par_iter()
-            .for_each(|(contacts, acc)| run(contacts, acc));
+            .enumerate()
+            .for_each(|(c, (contacts, acc))| run(c, contacts, acc));
     }
 }
 
 /// Adds the forces, torques and virials of the other accumulators into the
 /// first, in accumulator order (bead by bead the additions of summing them
-/// one after the other), and keeps the deepest deflection. The beads are
-/// cut into one run per accumulator, on the current rayon pool.
+/// one after the other, less the zeros of beads an accumulator does not
+/// cover), and keeps the deepest deflection. The beads are cut into one
+/// run per accumulator, on the current rayon pool.
 pub(crate) fn reduce_chunks(acc: &mut [Accumulator]) {
     let Some((total, rest)) = acc.split_first_mut() else {
         return;
@@ -108,14 +134,21 @@ pub(crate) fn reduce_chunks(acc: &mut [Accumulator]) {
         return;
     }
     let rest = &*rest;
-    let len = total.force.len().div_ceil(rest.len() + 1).max(1);
+    let n = total.force.len();
+    let len = n.div_ceil(rest.len() + 1).max(1);
     (total.force.par_chunks_mut(len))
         .zip(total.torque.par_chunks_mut(len))
         .enumerate()
         .for_each(|(k, (force, torque))| {
             for other in rest {
-                add_from(force, &other.force[k * len..]);
-                add_from(torque, &other.torque[k * len..]);
+                // This run's beads from the other's first one on.
+                let first = other.first(n);
+                let from = (k * len).max(first);
+                let skip = from - k * len;
+                if skip < force.len() {
+                    add_from(&mut force[skip..], &other.force[from - first..]);
+                    add_from(&mut torque[skip..], &other.torque[from - first..]);
+                }
             }
         });
     for other in rest {
@@ -192,10 +225,11 @@ fn accumulate_on<const FRICTION: bool, S: Gathers>(
     }
     let mut batch = Batch::default();
     let mut sums = LaneSums::default();
+    let first = acc.first(view.s.len());
     for (block, start) in (0..contacts.len()).step_by(LANES).enumerate() {
         batch.gather::<FRICTION, S>(simd, view, contacts, start);
         batch.evaluate::<FRICTION>(law, view, &mut contacts.history[block]);
-        batch.scatter::<FRICTION>(contacts, start, acc);
+        batch.scatter::<FRICTION>(contacts, start, acc, first);
         sums.add(&batch);
     }
     sums.reduce_into(acc);
@@ -447,18 +481,20 @@ impl Batch {
     }
 
     /// Stores the histories and normal forces of the contacts `start ..`
-    /// and adds their forces and torques to the beads, in slot order.
+    /// and adds their forces and torques to the beads, in slot order, into
+    /// `acc` covering the beads from `first` on.
     #[inline(always)]
     fn scatter<const FRICTION: bool>(
         &self,
         contacts: &mut Contacts,
         start: usize,
         acc: &mut Accumulator,
+        first: usize,
     ) {
         let len = (contacts.len() - start).min(LANES);
         contacts.store_forces(start, len, &self.force);
         for l in 0..len {
-            let (i, j) = (self.i[l] as usize, self.j[l] as usize);
+            let (i, j) = (self.i[l] as usize - first, self.j[l] as usize - first);
             let on_j = lane(&self.on_j, l);
             acc.force[j] += on_j;
             acc.force[i] -= on_j;
@@ -517,7 +553,7 @@ mod tests {
                 omega: &omega,
                 dt: 1e-2 * f64::from(step),
             };
-            acc.reset(n);
+            acc.reset(n, 0);
             accumulate::<true>(simd, &law, &view, &mut store.chunks[0], &mut acc);
             out.push(format!(
                 "{:?} {:?} {:?} {:?} {:?}",

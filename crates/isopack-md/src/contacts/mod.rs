@@ -136,11 +136,7 @@ impl ContactLoop {
         if self.acc.len() != chunks.max(1) || self.store.chunks.len() != self.acc.len() {
             return Some(format!("not cut into {chunks} chunks"));
         }
-        if self
-            .acc
-            .iter()
-            .any(|a| a.force.len() != n || a.torque.len() != n)
-        {
+        if (self.acc.iter().enumerate()).any(|(c, a)| !a.fits(n, c == 0)) {
             return Some(format!("forces not given for {n} beads"));
         }
         self.store.misfit(pairs, n)
