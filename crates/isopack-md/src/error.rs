@@ -90,6 +90,13 @@ pub enum MdError {
         /// The neighbour-list error.
         source: NeighborError,
     },
+    /// An earlier error stopped the engine in the middle of a step; it
+    /// cannot go on.
+    #[error("step {step}: an earlier error stopped this engine in the middle of a step; build a new one from a good packing")]
+    Broken {
+        /// Step at which the earlier error occurred.
+        step: u64,
+    },
     /// `ISOPACK_SIMD` asks for a level that is unknown or that this CPU
     /// lacks.
     #[error(transparent)]

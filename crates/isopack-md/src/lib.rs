@@ -74,6 +74,11 @@
 //! order) and the run goes on bit for bit as if it had not stopped, on the
 //! same thread count; a checkpoint whose parts disagree is an error.
 //!
+//! Errors ([`MdError`]) name the step and the bead or pair. One raised
+//! while stepping leaves the engine part-way through a step, so the engine
+//! then refuses to step or run again ([`MdError::Broken`]); its state can
+//! still be read ([`Md::packing`]) to see what went wrong.
+//!
 //! Seeded packings for tests and benchmarks (`random_loose_packing`,
 //! `compressed_random_packing`, `dense_frictional_workload`, and
 //! `dense_frictional_workload_at` / `tiled_packing` for large n) are behind

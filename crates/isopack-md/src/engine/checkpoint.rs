@@ -218,6 +218,7 @@ impl Md {
             virial,
             step,
             time,
+            broken_at: None,
         };
         Ok((md, run))
     }

@@ -72,6 +72,9 @@ pub struct Md {
     virial: DVec3,
     step: u64,
     time: f64,
+    /// The step at which an error stopped the engine mid-step (its state
+    /// is then part of one step and part of the next): no further stepping.
+    broken_at: Option<u64>,
     /// Pool of the step, when it runs on more than one thread: every pass
     /// of a step (kicks, drift, validity check, list build, contact loop)
     /// runs on it, the step as one job, so the calling thread hands over
@@ -139,6 +142,7 @@ impl Md {
             virial: DVec3::ZERO,
             step: 0,
             time: 0.0,
+            broken_at: None,
         };
         md.contacts.stash_records(&contacts);
         (md.contacts).only_between(AllowedPairs::new(
@@ -162,8 +166,31 @@ impl Md {
     }
 
     /// Advances by one time step (velocity Verlet, see the crate docs).
+    ///
+    /// After an error the engine is left in the middle of a step, and every
+    /// later call is [`MdError::Broken`]: build a new engine from a good
+    /// packing. [`Md::packing`] still shows the failed state, to inspect it.
     pub fn step(&mut self) -> Result<(), MdError> {
-        self.on_pool(|md| md.advance(1))
+        self.advance_unbroken(1)
+    }
+
+    /// [`advance`](Self::advance) on the pool, refused once an error has
+    /// stopped the engine mid-step, and marking the engine broken on error.
+    fn advance_unbroken(&mut self, steps: u64) -> Result<(), MdError> {
+        self.unbroken()?;
+        let result = self.on_pool(|md| md.advance(steps));
+        if result.is_err() {
+            self.broken_at = Some(self.step);
+        }
+        result
+    }
+
+    /// [`MdError::Broken`] once an error has stopped the engine mid-step.
+    fn unbroken(&self) -> Result<(), MdError> {
+        match self.broken_at {
+            Some(step) => Err(MdError::Broken { step }),
+            None => Ok(()),
+        }
     }
 
     /// Advances by `steps` time steps on the current thread (on the pool's
@@ -222,6 +249,7 @@ impl Md {
         pause: &mut dyn FnMut(&Paused<'_>),
     ) -> Result<RunReport, MdError> {
         criteria.validate(max_time)?;
+        self.unbroken()?;
         let mut progress = progress.unwrap_or_else(|| RunProgress::starting(self));
         let start = progress.start();
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
@@ -256,7 +284,7 @@ impl Md {
             let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
             let steps = steps_per_check.min(remaining.max(1));
             // One hand-over to the pool per check, not per step.
-            self.on_pool(|md| md.advance(steps))?;
+            self.advance_unbroken(steps)?;
         }
     }
 

@@ -55,6 +55,27 @@ fn a_bead_outrunning_the_skin_is_named() {
     }
 }
 
+/// An error leaves the engine part-way through a step (some half-kicks
+/// applied, others not), so neither `step` nor `run` may go on from it.
+#[test]
+fn an_engine_stopped_mid_step_refuses_to_go_on() {
+    let mut packing = two_beads(2.0, 6.0);
+    packing.beads.vel[1] = DVec3::new(0.0, 1e3, 0.0);
+    let paper = Equilibrium::paper();
+    let mut md = Md::new(packing.clone(), fixed(Friction::None)).unwrap();
+    let err = md.run(&paper, 10.0, &mut |_| {}).unwrap_err();
+    assert!(matches!(err, MdError::TooFast { step: 0, .. }), "{err}");
+    for _ in 0..2 {
+        let err = md.step().unwrap_err();
+        assert!(matches!(err, MdError::Broken { step: 0 }), "{err}");
+        assert!(err.to_string().contains("new one"), "{err}");
+    }
+    let mut md = Md::new(packing, fixed(Friction::None)).unwrap();
+    assert!(matches!(md.step(), Err(MdError::TooFast { .. })));
+    let err = md.run(&paper, 10.0, &mut |_| {}).unwrap_err();
+    assert!(matches!(err, MdError::Broken { step: 0 }), "{err}");
+}
+
 #[test]
 fn non_finite_input_is_rejected_with_the_bead() {
     let mut packing = two_beads(0.5, 5.0);
