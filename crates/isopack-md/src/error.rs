@@ -92,9 +92,10 @@ pub enum MdError {
     },
     /// An earlier error stopped the engine in the middle of a step; it
     /// cannot go on.
-    #[error("step {step}: an earlier error stopped this engine in the middle of a step; build a new one from a good packing")]
+    #[error("after {step} steps an error stopped this engine in the middle of a step; build a new one from a good packing")]
     Broken {
-        /// Step at which the earlier error occurred.
+        /// Steps the engine had completed when the earlier error came (that
+        /// error names the step it was detected in, which may be the next).
         step: u64,
     },
     /// `ISOPACK_SIMD` asks for a level that is unknown or that this CPU

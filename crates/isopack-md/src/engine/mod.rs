@@ -72,7 +72,7 @@ pub struct Md {
     virial: DVec3,
     step: u64,
     time: f64,
-    /// The step at which an error stopped the engine mid-step (its state
+    /// Steps completed when an error stopped the engine mid-step (its state
     /// is then part of one step and part of the next): no further stepping.
     broken_at: Option<u64>,
     /// Pool of the step, when it runs on more than one thread: every pass
