@@ -92,11 +92,11 @@ pub enum MdError {
     },
     /// An earlier error stopped the engine in the middle of a step; it
     /// cannot go on.
-    #[error("after {step} steps an error stopped this engine in the middle of a step; build a new one from a good packing")]
+    #[error("after {steps_done} steps an error stopped this engine in the middle of a step; build a new one from a good packing")]
     Broken {
         /// Steps the engine had completed when the earlier error came (that
         /// error names the step it was detected in, which may be the next).
-        step: u64,
+        steps_done: u64,
     },
     /// `ISOPACK_SIMD` asks for a level that is unknown or that this CPU
     /// lacks.

@@ -188,7 +188,7 @@ impl Md {
     /// [`MdError::Broken`] once an error has stopped the engine mid-step.
     fn unbroken(&self) -> Result<(), MdError> {
         match self.broken_at {
-            Some(step) => Err(MdError::Broken { step }),
+            Some(steps_done) => Err(MdError::Broken { steps_done }),
             None => Ok(()),
         }
     }

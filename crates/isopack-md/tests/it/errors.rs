@@ -67,13 +67,13 @@ fn an_engine_stopped_mid_step_refuses_to_go_on() {
     assert!(matches!(err, MdError::TooFast { step: 0, .. }), "{err}");
     for _ in 0..2 {
         let err = md.step().unwrap_err();
-        assert!(matches!(err, MdError::Broken { step: 0 }), "{err}");
+        assert!(matches!(err, MdError::Broken { steps_done: 0 }), "{err}");
         assert!(err.to_string().contains("new one"), "{err}");
     }
     let mut md = Md::new(packing, fixed(Friction::None)).unwrap();
     assert!(matches!(md.step(), Err(MdError::TooFast { .. })));
     let err = md.run(&paper, 10.0, &mut |_| {}).unwrap_err();
-    assert!(matches!(err, MdError::Broken { step: 0 }), "{err}");
+    assert!(matches!(err, MdError::Broken { steps_done: 0 }), "{err}");
 }
 
 #[test]
