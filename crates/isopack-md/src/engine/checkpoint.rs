@@ -58,12 +58,25 @@ impl RunProgress {
 pub struct Paused<'a> {
     pub(super) md: &'a Md,
     pub(super) progress: &'a RunProgress,
+    /// The run's time limit falls within the interval after this check.
+    pub(super) last_before_limit: bool,
 }
 
 impl Paused<'_> {
     /// Time since the engine was built, in τ.
     pub fn time(&self) -> f64 {
         self.md.time
+    }
+
+    /// Whether this is the run's last check before its time limit: the
+    /// limit falls within the next check interval, which the run cuts
+    /// short to end there. Up to this check the run has advanced by whole
+    /// intervals, as a run given any later limit does, so such a run
+    /// passes through this same check in this same state: its checkpoint
+    /// lets it go on from here, bit for bit as if it had been started with
+    /// the later limit.
+    pub fn is_last_before_limit(&self) -> bool {
+        self.last_before_limit
     }
 
     /// The state to resume the run from ([`Md::resume`]).
@@ -120,6 +133,12 @@ impl Checkpoint {
     /// Time since the engine was built, in τ.
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Time the run has lasted at this checkpoint, in τ: what its time
+    /// limit is compared with.
+    pub fn elapsed(&self) -> f64 {
+        self.time - self.run.start().1
     }
 
     /// Why the parts of the checkpoint disagree, if they do (bead counts,

@@ -223,7 +223,8 @@ impl Md {
 
     /// Steps until `criteria` hold or `max_time` (in τ, may be infinite)
     /// has elapsed, calling `observer` at every check (every
-    /// `criteria.check_interval`, and once at the start).
+    /// `criteria.check_interval`, and once at the start; the last interval
+    /// is cut short to end at `max_time`).
     pub fn run(
         &mut self,
         criteria: &Equilibrium,
@@ -236,10 +237,15 @@ impl Md {
     /// [`run`](Self::run), which can be stopped and resumed: at every check,
     /// before its observation, `pause` sees the run [`Paused`] and may save
     /// its [`checkpoint`](Paused::checkpoint). Given the `progress` that
-    /// [`Md::resume`] returns with the engine (and the same `criteria` and
-    /// `max_time`), the run goes on from that check bit for bit as if it
-    /// had never stopped, and its report counts time and steps from the
-    /// original start. Pausing costs nothing when `pause` saves nothing.
+    /// [`Md::resume`] returns with the engine (and the same `criteria`),
+    /// the run goes on from that check bit for bit as if it had never
+    /// stopped, and its report counts time and steps from the original
+    /// start. The limit only decides where a run stops, so `max_time` may
+    /// differ from the first run's: any limit not reached before the
+    /// checkpoint gives the run that limit gives from the start (a run
+    /// stopped by its limit goes on under a later one from its last check
+    /// before the limit, [`Paused::is_last_before_limit`]). Pausing costs
+    /// nothing when `pause` saves nothing.
     pub fn run_checkpointed(
         &mut self,
         criteria: &Equilibrium,
@@ -254,13 +260,18 @@ impl Md {
         let start = progress.start();
         let steps_per_check = ((criteria.check_interval / self.dt).ceil() as u64).max(1);
         loop {
+            let elapsed = self.time - start.1;
+            let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
+            // On the grid of whole intervals, with the limit within the next.
+            let on_grid = (self.step - start.0).is_multiple_of(steps_per_check);
+            let last_before_limit = on_grid && elapsed < max_time && remaining <= steps_per_check;
             pause(&Paused {
                 md: self,
                 progress: &progress,
+                last_before_limit,
             });
             let obs = self.observe();
             observer(&obs);
-            let elapsed = self.time - start.1;
             let outcome = if criteria.is_met(&obs.state) {
                 Some(RunOutcome::Equilibrium)
             } else if elapsed >= max_time {
@@ -281,7 +292,6 @@ impl Md {
             if progress.stall().is_stalled(criteria, &obs) {
                 self.zero_velocities();
             }
-            let remaining = ((max_time - elapsed) / self.dt).ceil() as u64;
             let steps = steps_per_check.min(remaining.max(1));
             // One hand-over to the pool per check, not per step.
             self.advance_unbroken(steps)?;

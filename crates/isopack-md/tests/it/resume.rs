@@ -1,9 +1,12 @@
 //! A run stopped at a checkpoint and resumed, after a trip through bytes,
-//! ends bit for bit where the run that never stopped ends; a checkpoint
+//! ends bit for bit where the run that never stopped ends, also when the
+//! first run was stopped by a shorter time limit; a checkpoint
 //! whose parts disagree is refused with an error naming the problem.
 
 use isopack_core::{Friction, Packing};
-use isopack_md::{Checkpoint, Equilibrium, Md, MdError, MdParams, Observation, RunReport};
+use isopack_md::{
+    Checkpoint, Equilibrium, Md, MdError, MdParams, Observation, RunOutcome, RunReport,
+};
 
 use crate::common::{glass, random_gas};
 
@@ -108,6 +111,45 @@ fn a_resumed_run_ends_where_the_run_that_never_stopped_ends() {
             "{threads} threads: the checks after the pause"
         );
     }
+}
+
+/// A run with `max_time` = `LIMIT`, off the grid of checks, stopped by its
+/// limit, goes on under the longer `RUN_TIME` from the checkpoint of its
+/// last check before the limit, and then ends bit for bit where a run
+/// started with `RUN_TIME` ends: a time limit can be raised after the
+/// fact.
+#[test]
+fn a_run_stopped_by_its_time_limit_goes_on_under_a_later_one() {
+    const LIMIT: f64 = 9.3;
+    let (packing, params) = start(1);
+    let whole = finish(&mut Md::new(packing.clone(), params.clone()).unwrap(), None);
+    let mut md = Md::new(packing, params).unwrap();
+    let mut last = Vec::new();
+    let short = md
+        .run_checkpointed(&criteria(), LIMIT, None, &mut |_| {}, &mut |paused| {
+            if paused.is_last_before_limit() {
+                last.push(paused.checkpoint());
+            }
+        })
+        .unwrap();
+    assert_eq!(short.outcome, RunOutcome::TimeLimit);
+    let [checkpoint] = &last[..] else {
+        panic!(
+            "{} checks were the last before the limit, not 1",
+            last.len()
+        );
+    };
+    let before = LIMIT - checkpoint.elapsed();
+    let interval = criteria().check_interval;
+    assert!(
+        before > 0.0 && before <= interval + md.dt(),
+        "the last check before the limit came {before} τ before it"
+    );
+    let (mut resumed, progress) = Md::resume(through_bytes(checkpoint)).unwrap();
+    let rest = finish(&mut resumed, Some(progress));
+    assert_eq!(rest.report, whole.report, "the report");
+    assert_eq!(rest.packing, whole.packing, "the packing");
+    assert_eq!(rest.builds, whole.builds, "list builds");
 }
 
 /// The checkpoint as JSON, edited by `edit`, read back.
