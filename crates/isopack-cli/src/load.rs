@@ -63,9 +63,9 @@ pub struct Loaded {
 
 /// Reads `path` as a snapshot (by its magic bytes or its `.isnap` name,
 /// so that a damaged snapshot gets the snapshot reader's diagnosis), the
-/// checkpoint of a compression in progress (`.partial` in a step cache:
-/// its packing as it stands), or a LAMMPS text dump (a file that starts
-/// with `ITEM:`).
+/// checkpoint of a compression (`.partial` in a step cache, or `.limit`
+/// for one stopped by its time limit: its packing as it stands), or a
+/// LAMMPS text dump (a file that starts with `ITEM:`).
 pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
     let mut head = [0u8; 8];
     let read = File::open(path)
@@ -81,7 +81,11 @@ pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
             format: "isopack snapshot".into(),
         });
     }
-    if head == CHECKPOINT_MAGIC || path.extension().is_some_and(|e| e == "partial") {
+    if head == CHECKPOINT_MAGIC
+        || path
+            .extension()
+            .is_some_and(|e| e == "partial" || e == "limit")
+    {
         refuse_dump_options(path, args)?;
         let (time, packing) = checkpoint_packing(path)?;
         return Ok(Loaded {

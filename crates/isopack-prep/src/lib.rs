@@ -11,7 +11,10 @@
 //! step and a finished step is never redone. A compression also saves a
 //! checkpoint of its run beside them every few minutes
 //! ([`Pipeline::checkpoint_every`]), so a step stopped in the middle goes
-//! on from its last checkpoint, with the bits of a run that never stopped.
+//! on from its last checkpoint, with the bits of a run that never stopped;
+//! one stopped by its time limit keeps its last check before the limit
+//! ([`Pipeline::limit_checkpoint_path`]), so the same step given a later
+//! limit goes on from there instead of from its start.
 //! [`Pipeline::md_threads`] runs the MD steps on several threads (for one
 //! large packing); the count then enters their keys ([`Pipeline::key`]).
 //!

@@ -160,10 +160,15 @@ impl std::fmt::Display for StepOutcome {
                      max net force {max_force:.1e} a²P, stress error {stress_error:.1e}, \
                      kinetic energy {kinetic_energy_per_bead:.1e} Pa³ per bead"
                 )?;
-                match peak_pressure {
-                    Some(p) => write!(f, ", peak elastic pressure {p:.3} P"),
-                    None => Ok(()),
+                if let Some(p) = peak_pressure {
+                    write!(f, ", peak elastic pressure {p:.3} P")?;
                 }
+                if !*equilibrium {
+                    // The pipeline keeps the run's last check before its
+                    // limit for this.
+                    write!(f, "; a longer time limit goes on from here")?;
+                }
+                Ok(())
             }
             StepOutcome::Ls {
                 solid_fraction,

@@ -129,6 +129,18 @@ impl Step {
         !matches!(self, Step::Gas { .. })
     }
 
+    /// The step with its time limit left out (`max_time` = 0), which names
+    /// what a compression does before its limit stops it; `None` for the
+    /// steps that have no limit.
+    pub(crate) fn without_time_limit(&self) -> Option<Step> {
+        let mut step = self.clone();
+        match &mut step {
+            Step::Compress { max_time, .. } => *max_time = 0.0,
+            _ => return None,
+        }
+        Some(step)
+    }
+
     /// The MD parameters a `Compress` step runs `n` beads with (its
     /// material, P = 1 in its own pressure unit, its I cap and cell mass);
     /// `None` for the other steps. A packing this step made continues

@@ -1,6 +1,7 @@
 //! The pipeline: runs a procedure step by step, each result cached under
 //! its key, every finished step read back instead of redone, and a long MD
-//! step checkpointed as it runs, so that a stopped run resumes within it.
+//! step checkpointed as it runs, so that a stopped run resumes within it
+//! (and one stopped by its time limit goes on under a later limit).
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -155,6 +156,29 @@ impl Pipeline {
         (self.cache_dir).join(format!("{}-{key:016x}.partial", step.name()))
     }
 
+    /// The limit checkpoint of a compression `step` after the step keyed
+    /// `parent`, for the sample `seed`: its run's last check before the
+    /// time limit (at most one check interval before it), kept under the
+    /// key of the step with its limit left out, so that the same step with
+    /// a later limit (a longer `max_time`) goes on from there instead of
+    /// from its start, with the bits of a run given the later limit from
+    /// the start. `None` for the steps without a limit.
+    pub fn limit_checkpoint_path(
+        &self,
+        parent: Option<u64>,
+        seed: u64,
+        step: &Step,
+    ) -> Result<Option<PathBuf>, PrepError> {
+        let Some(unlimited) = step.without_time_limit() else {
+            return Ok(None);
+        };
+        let key = self.key(parent, seed, &unlimited)?;
+        Ok(Some(
+            self.cache_dir
+                .join(format!("{}-{key:016x}.limit", step.name())),
+        ))
+    }
+
     /// Runs `procedure` for the sample with `seed`, reusing every step already
     /// in the cache, and returns the final packing with one record per step.
     /// The procedure is checked first ([`Procedure::validate`]): a bad
@@ -188,6 +212,7 @@ impl Pipeline {
             let step_run = StepRun {
                 index,
                 checkpoint: self.checkpoint_path(step, key),
+                limit_checkpoint: self.limit_checkpoint_path(parent, seed, step)?,
                 every: self.checkpoint_every,
                 md_threads: self.md_threads,
             };

@@ -39,6 +39,10 @@ pub(crate) struct StepRun {
     pub index: usize,
     /// Checkpoint file of an MD step.
     pub checkpoint: PathBuf,
+    /// A compression's checkpoint at its run's last check before the time
+    /// limit, named after the step with its limit left out: a run of the
+    /// same step with a later limit goes on from it.
+    pub limit_checkpoint: Option<PathBuf>,
     /// Wall time between two checkpoints.
     pub every: Duration,
     /// Threads of the MD engine.
@@ -233,8 +237,27 @@ fn compress(
             dynamics.cell_mass_per_bead,
         )
     };
-    let (mut md, progress, peak) = match resumed(step_run, &params, input.n(), events) {
-        Some((md, progress, peak)) => (md, Some(progress), peak),
+    let n = input.n();
+    let own = resumed(&step_run.checkpoint, step_run.index, &params, n, events);
+    let limit = (step_run.limit_checkpoint.as_deref())
+        .and_then(|path| resumed(path, step_run.index, &params, n, events).map(|r| (path, r)));
+    // A limit checkpoint as far as this run's limit or beyond holds more
+    // work than this run will do: it is neither used nor replaced.
+    let keeps_later = limit
+        .as_ref()
+        .is_some_and(|(_, r)| r.elapsed >= dynamics.max_time);
+    let from = own
+        .map(|r| (step_run.checkpoint.as_path(), r))
+        .or(limit.filter(|(_, r)| r.elapsed < dynamics.max_time));
+    let (mut md, progress, peak) = match from {
+        Some((path, r)) => {
+            events(Event::Resumed {
+                index: step_run.index,
+                path,
+                time: r.elapsed,
+            });
+            (r.md, Some(r.progress), r.peak_pressure)
+        }
         None => {
             let mut md = Md::new(in_pressure_units(&input, material), params).map_err(md_error)?;
             md.zero_velocities();
@@ -254,26 +277,33 @@ fn compress(
                 (events.borrow_mut())(Event::Md(obs))
             },
             &mut |paused| {
-                if saved.elapsed() < step_run.every {
-                    return;
-                }
-                let state = CompressCheckpoint {
-                    md: paused.checkpoint(),
-                    peak_pressure: peak_pressure.get(),
-                };
-                let error = write_checkpoint(&step_run.checkpoint, &state)
-                    .err()
-                    .map(|e| PrepError::Cache {
-                        path: step_run.checkpoint.clone(),
-                        source: Box::new(e),
+                let save = |path: &Path| {
+                    let state = CompressCheckpoint {
+                        md: paused.checkpoint(),
+                        peak_pressure: peak_pressure.get(),
+                    };
+                    let error = write_checkpoint(path, &state)
+                        .err()
+                        .map(|e| PrepError::Cache {
+                            path: path.to_path_buf(),
+                            source: Box::new(e),
+                        });
+                    (events.borrow_mut())(Event::Checkpointed {
+                        index: step_run.index,
+                        path,
+                        time: paused.time(),
+                        error: error.as_ref(),
                     });
-                (events.borrow_mut())(Event::Checkpointed {
-                    index: step_run.index,
-                    path: &step_run.checkpoint,
-                    time: paused.time(),
-                    error: error.as_ref(),
-                });
-                saved = Instant::now();
+                };
+                if paused.is_last_before_limit() && !keeps_later {
+                    if let Some(path) = &step_run.limit_checkpoint {
+                        save(path);
+                    }
+                }
+                if saved.elapsed() >= step_run.every {
+                    save(&step_run.checkpoint);
+                    saved = Instant::now();
+                }
             },
         )
         .map_err(md_error)?;
@@ -315,52 +345,57 @@ pub fn checkpoint_packing(path: &Path) -> Result<(f64, Packing), PrepError> {
     Ok((time, md.packing()))
 }
 
-/// The engine, run progress and peak pressure of the checkpoint in
-/// `step_run`, if there is one and it belongs to this compression (`params`,
-/// `n` beads); one that does not, or cannot be read, is reported as
-/// discarded and the step starts afresh.
+/// A compression resumed from a checkpoint: the engine, where its run
+/// stands, and what the step had gathered.
+struct Resumed {
+    md: Md,
+    progress: RunProgress,
+    peak_pressure: f64,
+    /// Time the run had lasted at the checkpoint, in τ.
+    elapsed: f64,
+}
+
+/// The compression checkpointed at `path` (step `index`), if there is a
+/// checkpoint there and it belongs to this compression (`params`, `n`
+/// beads); one that does not, or cannot be read, is reported as discarded.
 fn resumed(
-    step_run: &StepRun,
+    path: &Path,
+    index: usize,
     params: &MdParams,
     n: usize,
     events: &mut dyn FnMut(Event<'_>),
-) -> Option<(Md, RunProgress, f64)> {
-    if !step_run.checkpoint.exists() {
+) -> Option<Resumed> {
+    if !path.exists() {
         return None;
     }
     let stale = |problem: String| PrepError::StaleCheckpoint {
-        path: step_run.checkpoint.clone(),
+        path: path.to_path_buf(),
         problem,
     };
-    let read = read_compress_checkpoint(&step_run.checkpoint).and_then(|state| {
+    let read = read_compress_checkpoint(path).and_then(|state| {
         if state.md.params() != params || state.md.n() != n {
             return Err(stale(format!(
                 "its MD parameters or bead count ({}) differ",
                 state.md.n()
             )));
         }
-        let time = state.md.time();
+        let elapsed = state.md.elapsed();
         let (md, progress) = Md::resume(state.md).map_err(|e| stale(e.to_string()))?;
-        Ok((md, progress, state.peak_pressure, time))
+        Ok(Resumed {
+            md,
+            progress,
+            peak_pressure: state.peak_pressure,
+            elapsed,
+        })
     });
-    match read {
-        Ok((md, progress, peak, time)) => {
-            events(Event::Resumed {
-                index: step_run.index,
-                path: &step_run.checkpoint,
-                time,
-            });
-            Some((md, progress, peak))
-        }
-        Err(error) => {
-            events(Event::CacheDiscarded {
-                index: step_run.index,
-                path: &step_run.checkpoint,
-                error: &error,
-            });
-            None
-        }
-    }
+    read.map_err(|error| {
+        events(Event::CacheDiscarded {
+            index,
+            path,
+            error: &error,
+        })
+    })
+    .ok()
 }
 
 /// Maxwell velocities → LS growth to `target` → rescaled to a = 1, at rest

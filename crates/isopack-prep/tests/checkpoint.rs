@@ -1,6 +1,8 @@
 //! A compression stopped mid-step resumes from its checkpoint and ends
-//! with the bits (packing and record) of the run that never stopped; a
-//! damaged checkpoint is a warned miss, and the step starts afresh.
+//! with the bits (packing and record) of the run that never stopped; one
+//! stopped by its time limit goes on under a later limit with the bits of
+//! a run given that limit from the start; a damaged checkpoint is a warned
+//! miss, and the step starts afresh.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -21,7 +23,11 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn procedure() -> Procedure {
-    Procedure::for_state(State::A, 108, RUN_TIME).unwrap()
+    procedure_until(RUN_TIME)
+}
+
+fn procedure_until(max_time: f64) -> Procedure {
+    Procedure::for_state(State::A, 108, max_time).unwrap()
 }
 
 /// A pipeline in `dir` that checkpoints at every check, its MD on
@@ -40,9 +46,17 @@ struct Said {
 }
 
 fn run(dir: &Path, threads: usize) -> (Packing, Vec<StepRecord>, Said) {
+    run_procedure(dir, threads, &procedure())
+}
+
+fn run_procedure(
+    dir: &Path,
+    threads: usize,
+    procedure: &Procedure,
+) -> (Packing, Vec<StepRecord>, Said) {
     let mut said = Said::default();
     let (packing, records) = pipeline(dir, threads)
-        .run(&procedure(), SEED, &mut |e| match e {
+        .run(procedure, SEED, &mut |e| match e {
             Event::Resumed { time, .. } => said.resumed.push(time),
             Event::CacheDiscarded { path, error, .. } => {
                 said.discarded.push(format!("{}: {error}", path.display()))
@@ -112,6 +126,69 @@ fn a_stopped_compression_resumes_with_the_bits_of_an_unstopped_one() {
         "the gas does not depend on MD threads"
     );
     assert_ne!(keys[0][1], keys[1][1], "the compression does");
+}
+
+/// The compression's files in `dir` whose names end with `extension`.
+fn compress_files(dir: &Path, extension: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = (std::fs::read_dir(dir).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == extension))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Raising `--max-time` after a run hit its limit: the longer run goes on
+/// from the limit checkpoint and ends with the bits of a run given the
+/// longer limit from the start; a shorter limit afterwards neither uses
+/// nor replaces the checkpoint of the longer run.
+#[test]
+fn a_compression_stopped_by_its_limit_goes_on_under_a_later_one() {
+    const SHORT: f64 = 5.3;
+    let whole_dir = scratch("limit-whole");
+    let (whole, whole_records, _) = run(&whole_dir, 1);
+    let dir = scratch("limit");
+    let (_, short_records, said) = run_procedure(&dir, 1, &procedure_until(SHORT));
+    assert!(said.resumed.is_empty(), "{said:?}");
+    let isopack_prep::StepOutcome::Md {
+        equilibrium: false,
+        duration,
+        ..
+    } = short_records[1].outcome
+    else {
+        panic!(
+            "the short run must stop at its limit: {:?}",
+            short_records[1]
+        );
+    };
+    assert!((SHORT..SHORT + 0.01).contains(&duration), "{duration}");
+    let [limit] = &compress_files(&dir, "limit")[..] else {
+        panic!("one limit checkpoint: {:?}", compress_files(&dir, "limit"));
+    };
+
+    let (longer, records, said) = run(&dir, 1);
+    let [resumed_at] = said.resumed[..] else {
+        panic!("resumed once from the limit checkpoint: {said:?}");
+    };
+    assert!(
+        (SHORT - 0.51..SHORT).contains(&resumed_at),
+        "resumed at {resumed_at} τ, the last check before {SHORT} τ"
+    );
+    assert!(said.discarded.is_empty(), "{said:?}");
+    assert_eq!(longer, whole, "the packing");
+    assert_eq!(records, whole_records, "the records");
+
+    let kept = std::fs::read(limit).unwrap();
+    let (_, _, said) = run_procedure(&dir, 1, &procedure_until(2.0));
+    assert!(said.resumed.is_empty(), "{said:?}");
+    assert_eq!(
+        std::fs::read(limit).unwrap(),
+        kept,
+        "the later checkpoint kept"
+    );
+    for d in [whole_dir, dir] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
 }
 
 #[test]

@@ -172,6 +172,16 @@ pub fn assert_same_as_reference(dir: &Path, what: &str) {
     assert_same_files(&outputs(dir), &reference().files, what);
 }
 
+/// As [`assert_same_as_reference`], but `dir` may lack limit checkpoints
+/// (`.limit`): a run short of disk space skips them with a warning, and a
+/// later run that finds the steps stored has no run to take them from.
+pub fn assert_same_as_reference_but_missing_limits(dir: &Path, what: &str) {
+    let got = outputs(dir);
+    let mut want = reference().files.clone();
+    want.retain(|name, _| got.contains_key(name) || !name.ends_with(".limit"));
+    assert_same_files(&got, &want, what);
+}
+
 /// Panics unless `got` has exactly the files of `want`, with their bytes.
 pub fn assert_same_files(
     got: &BTreeMap<String, Vec<u8>>,
@@ -185,11 +195,15 @@ pub fn assert_same_files(
     }
 }
 
-/// Panics unless every visible snapshot of the cache reads back: no
+/// Panics unless every visible snapshot and checkpoint (`.partial`, and
+/// `.limit` of a run stopped by its time limit) of the cache reads back: no
 /// partial file may pass for a finished step.
 pub fn assert_cache_whole(dir: &Path, what: &str) {
     for path in visible_files(&dir.join("cache")) {
-        let whole = if path.extension().is_some_and(|e| e == "partial") {
+        let checkpoint = path
+            .extension()
+            .is_some_and(|e| e == "partial" || e == "limit");
+        let whole = if checkpoint {
             isopack_prep::checkpoint_packing(&path)
                 .map(drop)
                 .map_err(|e| e.to_string())

@@ -176,7 +176,10 @@ fn a_task_cancelled_mid_run_and_resubmitted_gives_the_same_bits() {
         return;
     }
     let want = local();
-    let steps_per_sample = want.keys().filter(|n| n.starts_with("cache/")).count() / SAMPLES;
+    let steps = want
+        .keys()
+        .filter(|n| n.starts_with("cache/") && n.ends_with(".snap"));
+    let steps_per_sample = steps.count() / SAMPLES;
     let dir = scratch("slurm-scancel");
     let mut command = reproduce_samples(&dir, 1, SAMPLES);
     command.arg("--slurm");
