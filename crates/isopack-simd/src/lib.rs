@@ -14,7 +14,9 @@
 //! compared end to end. A level below the best detected is allowed; one the
 //! CPU lacks, or an unknown name, is a [`SimdError`] (no silent fallback:
 //! a forced level is a request to test that path). Unset or empty: the best
-//! level detected.
+//! level detected. Beside the tokens, [`prefetch`]: a cache hint for loops
+//! whose loads go through indices (the contact loop's partner beads), the
+//! workspace's one other use of an intrinsic.
 //!
 //! What it does not: no kernels, no physics, no paper equation; the kernels
 //! live beside the code they speed up and give the same bits at every level
@@ -29,6 +31,8 @@
 mod detect;
 mod error;
 mod level;
+mod prefetch;
 
 pub use error::SimdError;
 pub use level::{Avx2, Avx512, Level, Portable, Simd, ENV_VAR};
+pub use prefetch::prefetch;

@@ -10,7 +10,7 @@ use isopack_contact::{
 use isopack_neighbors::NeighborPair;
 #[cfg(target_arch = "x86_64")]
 use isopack_simd::Avx512;
-use isopack_simd::{Portable, Simd};
+use isopack_simd::{prefetch, Portable, Simd};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -226,13 +226,46 @@ fn accumulate_on<const FRICTION: bool, S: Gathers>(
     let mut batch = Batch::default();
     let mut sums = LaneSums::default();
     let first = acc.first(view.s.len());
+    let ahead = view.s.len() >= PREFETCH_FROM;
     for (block, start) in (0..contacts.len()).step_by(LANES).enumerate() {
+        if ahead {
+            prefetch_partners(view, acc, first, &contacts.slots.j, start + AHEAD);
+        }
         batch.gather::<FRICTION, S>(simd, view, contacts, start);
         batch.evaluate::<FRICTION>(law, view, &mut contacts.history[block]);
         batch.scatter::<FRICTION>(contacts, start, acc, first);
         sums.add(&batch);
     }
     sums.reduce_into(acc);
+}
+
+/// Slots ahead of the current batch whose partner beads' lines are
+/// requested ([`prefetch_partners`]).
+const AHEAD: usize = 2 * LANES;
+/// Beads from which the contact loop requests its partners' lines ahead.
+/// The hot bead arrays (position, velocity, spin, force, torque: 120 B a
+/// bead) outgrow a 2 MiB L2 near 17 000 beads; below that every line is
+/// already near and the requests only cost instructions (docs/PERFORMANCE.md,
+/// "Requesting the partners' lines ahead": up to 1.2× slower at 4000 beads,
+/// 1.3–1.7× faster at 256 000).
+const PREFETCH_FROM: usize = 16_000;
+
+/// Requests the lines of the j beads of the slots `from .. from + LANES`
+/// (positions, velocities, spins and their accumulator entries) before
+/// their batch needs them. The i beads come in order, which the hardware
+/// prefetcher follows; the j beads are near them in the beads' spatial
+/// order, but not in the same lines, and at large n not in L2. Changes no
+/// result.
+#[inline(always)]
+fn prefetch_partners(view: &BeadView<'_>, acc: &Accumulator, first: usize, j: &[u32], from: usize) {
+    for &j in j.iter().skip(from).take(LANES) {
+        let j = j as usize;
+        prefetch(&view.s[j]);
+        prefetch(&view.sdot[j]);
+        prefetch(&view.omega[j]);
+        prefetch(&acc.force[j - first]);
+        prefetch(&acc.torque[j - first]);
+    }
 }
 
 /// The loads of the contact loop through pair and bead indices, at one
