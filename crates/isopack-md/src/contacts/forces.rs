@@ -244,10 +244,11 @@ fn accumulate_on<const FRICTION: bool, S: Gathers>(
 const AHEAD: usize = 2 * LANES;
 /// Beads from which the contact loop requests its partners' lines ahead.
 /// The hot bead arrays (position, velocity, spin, force, torque: 120 B a
-/// bead) outgrow a 2 MiB L2 near 17 000 beads; below that every line is
-/// already near and the requests only cost instructions (docs/PERFORMANCE.md,
-/// "Requesting the partners' lines ahead": up to 1.2× slower at 4000 beads,
-/// 1.3–1.7× faster at 256 000).
+/// bead) outgrow a core's 1 MiB L2 near 9000 beads; well below that every
+/// line is already near and the requests only cost instructions. Placed
+/// between the sizes measured (docs/PERFORMANCE.md, "Requesting the
+/// partners' lines ahead"): up to 1.2× slower at 4000 beads, no loss at
+/// 32 000, 1.3–1.7× faster at 256 000.
 const PREFETCH_FROM: usize = 16_000;
 
 /// Requests the lines of the j beads of the slots `from .. from + LANES`
