@@ -13,7 +13,7 @@ use isopack_io::{
     contacts_path_beside, read_lammps_packing, read_snapshot, read_units_sidecar, ContactColumns,
     DumpInput, Provenance, CHECKPOINT_MAGIC, MAGIC,
 };
-use isopack_prep::checkpoint_packing;
+use isopack_prep::{checkpoint_packing, is_checkpoint_file};
 
 /// How to read a LAMMPS dump (ignored for snapshots, which state
 /// everything).
@@ -81,11 +81,7 @@ pub fn load(path: &Path, args: &DumpArgs) -> anyhow::Result<Loaded> {
             format: "isopack snapshot".into(),
         });
     }
-    if head == CHECKPOINT_MAGIC
-        || path
-            .extension()
-            .is_some_and(|e| e == "partial" || e == "limit")
-    {
+    if head == CHECKPOINT_MAGIC || is_checkpoint_file(path) {
         refuse_dump_options(path, args)?;
         let (time, packing) = checkpoint_packing(path)?;
         return Ok(Loaded {

@@ -85,6 +85,6 @@ pub use outcome::{Collisions, LsInterval, StepOutcome};
 pub use procedure::{Procedure, Quench, Step};
 pub use run::{Event, Pipeline, StepRecord, CHECKPOINT_EVERY};
 pub use state::State;
-pub use steps::checkpoint_packing;
+pub use steps::{checkpoint_packing, is_checkpoint_file};
 pub use transform::{dilate, in_pressure_units, lower_friction};
 pub use variants::DVariant;

@@ -11,7 +11,7 @@ use isopack_io::{read_snapshot, write_snapshot, Provenance, Snapshot};
 use isopack_md::Observation;
 use serde::{Deserialize, Serialize};
 
-use crate::steps::{run_step, StepRun};
+use crate::steps::{run_step, StepRun, LIMIT, PARTIAL};
 use crate::{step_key, PrepError, Procedure, Step, StepOutcome};
 
 /// Wall time between two checkpoints of an MD step, by default.
@@ -153,7 +153,7 @@ impl Pipeline {
 
     /// The checkpoint of `step` in progress under its key.
     pub fn checkpoint_path(&self, step: &Step, key: u64) -> PathBuf {
-        (self.cache_dir).join(format!("{}-{key:016x}.partial", step.name()))
+        (self.cache_dir).join(format!("{}-{key:016x}.{PARTIAL}", step.name()))
     }
 
     /// The limit checkpoint of a compression `step` after the step keyed
@@ -175,7 +175,7 @@ impl Pipeline {
         let key = self.key(parent, seed, &unlimited)?;
         Ok(Some(
             self.cache_dir
-                .join(format!("{}-{key:016x}.limit", step.name())),
+                .join(format!("{}-{key:016x}.{LIMIT}", step.name())),
         ))
     }
 

@@ -331,6 +331,18 @@ fn read_compress_checkpoint(path: &Path) -> Result<CompressCheckpoint, PrepError
     })
 }
 
+/// Extension of a running compression's checkpoint.
+pub(crate) const PARTIAL: &str = "partial";
+/// Extension of the checkpoint a compression keeps at its last check
+/// before its time limit.
+pub(crate) const LIMIT: &str = "limit";
+
+/// Whether `path` is named as a compression's checkpoint (`.partial` or
+/// `.limit`), which [`checkpoint_packing`] reads.
+pub fn is_checkpoint_file(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e == PARTIAL || e == LIMIT)
+}
+
 /// The packing of a compression in progress, from its checkpoint at
 /// `path`, and the MD time of the checkpoint, in τ: read and checked whole
 /// (header, checksum, the engine's parts), so that a running preparation

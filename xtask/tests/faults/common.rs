@@ -200,10 +200,7 @@ pub fn assert_same_files(
 /// partial file may pass for a finished step.
 pub fn assert_cache_whole(dir: &Path, what: &str) {
     for path in visible_files(&dir.join("cache")) {
-        let checkpoint = path
-            .extension()
-            .is_some_and(|e| e == "partial" || e == "limit");
-        let whole = if checkpoint {
+        let whole = if isopack_prep::is_checkpoint_file(&path) {
             isopack_prep::checkpoint_packing(&path)
                 .map(drop)
                 .map_err(|e| e.to_string())
