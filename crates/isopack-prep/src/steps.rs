@@ -238,26 +238,19 @@ fn compress(
         )
     };
     let n = input.n();
-    let own = resumed(&step_run.checkpoint, step_run.index, &params, n, events);
+    let (index, own_path) = (step_run.index, step_run.checkpoint.as_path());
+    let own = checkpoint_at(own_path, index, &params, n, events).map(|state| (own_path, state));
     let limit = (step_run.limit_checkpoint.as_deref())
-        .and_then(|path| resumed(path, step_run.index, &params, n, events).map(|r| (path, r)));
+        .and_then(|path| checkpoint_at(path, index, &params, n, events).map(|state| (path, state)));
     // A limit checkpoint as far as this run's limit or beyond holds more
     // work than this run will do: it is neither used nor replaced.
-    let keeps_later = limit
-        .as_ref()
-        .is_some_and(|(_, r)| r.elapsed >= dynamics.max_time);
-    let from = own
-        .map(|r| (step_run.checkpoint.as_path(), r))
-        .or(limit.filter(|(_, r)| r.elapsed < dynamics.max_time));
+    let before_limit =
+        |(_, state): &(&Path, CompressCheckpoint)| state.md.elapsed() < dynamics.max_time;
+    let keeps_later = limit.as_ref().is_some_and(|found| !before_limit(found));
+    let from = (own.into_iter().chain(limit.filter(before_limit)))
+        .find_map(|(path, state)| resumed(path, index, state, events));
     let (mut md, progress, peak) = match from {
-        Some((path, r)) => {
-            events(Event::Resumed {
-                index: step_run.index,
-                path,
-                time: r.elapsed,
-            });
-            (r.md, Some(r.progress), r.peak_pressure)
-        }
+        Some((md, progress, peak)) => (md, Some(progress), peak),
         None => {
             let mut md = Md::new(in_pressure_units(&input, material), params).map_err(md_error)?;
             md.zero_velocities();
@@ -357,57 +350,71 @@ pub fn checkpoint_packing(path: &Path) -> Result<(f64, Packing), PrepError> {
     Ok((time, md.packing()))
 }
 
-/// A compression resumed from a checkpoint: the engine, where its run
-/// stands, and what the step had gathered.
-struct Resumed {
-    md: Md,
-    progress: RunProgress,
-    peak_pressure: f64,
-    /// Time the run had lasted at the checkpoint, in τ.
-    elapsed: f64,
-}
-
-/// The compression checkpointed at `path` (step `index`), if there is a
-/// checkpoint there and it belongs to this compression (`params`, `n`
-/// beads); one that does not, or cannot be read, is reported as discarded.
-fn resumed(
+/// The compression checkpoint at `path` (step `index`), if there is one
+/// and it belongs to this compression (`params`, `n` beads); one that does
+/// not, or cannot be read, is reported as discarded.
+fn checkpoint_at(
     path: &Path,
     index: usize,
     params: &MdParams,
     n: usize,
     events: &mut dyn FnMut(Event<'_>),
-) -> Option<Resumed> {
+) -> Option<CompressCheckpoint> {
     if !path.exists() {
         return None;
     }
-    let stale = |problem: String| PrepError::StaleCheckpoint {
-        path: path.to_path_buf(),
-        problem,
-    };
     let read = read_compress_checkpoint(path).and_then(|state| {
         if state.md.params() != params || state.md.n() != n {
-            return Err(stale(format!(
-                "its MD parameters or bead count ({}) differ",
-                state.md.n()
-            )));
+            return Err(stale(
+                path,
+                format!("its MD parameters or bead count ({}) differ", state.md.n()),
+            ));
         }
-        let elapsed = state.md.elapsed();
-        let (md, progress) = Md::resume(state.md).map_err(|e| stale(e.to_string()))?;
-        Ok(Resumed {
-            md,
-            progress,
-            peak_pressure: state.peak_pressure,
-            elapsed,
-        })
+        Ok(state)
     });
-    read.map_err(|error| {
-        events(Event::CacheDiscarded {
-            index,
-            path,
-            error: &error,
+    discarded_unless_ok(read, path, index, events)
+}
+
+/// The engine, run progress and peak pressure of the compression
+/// checkpointed at `path` (step `index`), reported as resumed; a
+/// checkpoint the engine refuses is reported as discarded.
+fn resumed(
+    path: &Path,
+    index: usize,
+    state: CompressCheckpoint,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Option<(Md, RunProgress, f64)> {
+    let time = state.md.elapsed();
+    let resumed = Md::resume(state.md).map_err(|e| stale(path, e.to_string()));
+    let (md, progress) = discarded_unless_ok(resumed, path, index, events)?;
+    events(Event::Resumed { index, path, time });
+    Some((md, progress, state.peak_pressure))
+}
+
+fn stale(path: &Path, problem: String) -> PrepError {
+    PrepError::StaleCheckpoint {
+        path: path.to_path_buf(),
+        problem,
+    }
+}
+
+/// `result`'s value, or `None` with its error reported as the checkpoint
+/// at `path` discarded.
+fn discarded_unless_ok<T>(
+    result: Result<T, PrepError>,
+    path: &Path,
+    index: usize,
+    events: &mut dyn FnMut(Event<'_>),
+) -> Option<T> {
+    result
+        .map_err(|error| {
+            events(Event::CacheDiscarded {
+                index,
+                path,
+                error: &error,
+            })
         })
-    })
-    .ok()
+        .ok()
 }
 
 /// Maxwell velocities → LS growth to `target` → rescaled to a = 1, at rest
